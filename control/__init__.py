@@ -1,0 +1,4 @@
+"""sloshtray.control: virtual-tray tuning, flatness-based rest-to-rest planning and baselines.
+
+Imports the pendulum model from ``sloshtray.identification``; knows nothing of ``sim``.
+"""

@@ -1,0 +1,19 @@
+"""sloshtray.identification: liquid FE model, equivalent pendulum model and its identification.
+
+Knows nothing of ``control`` or ``sim`` (DESIGN.md).
+"""
+
+from .errors import InputError, SloshtrayError
+from .model_json import read_model, write_model
+from .pendulum_model import ElevationOutput, FrozenMass, Pendulum, PendulumModel
+
+__all__ = [
+    "ElevationOutput",
+    "FrozenMass",
+    "InputError",
+    "Pendulum",
+    "PendulumModel",
+    "SloshtrayError",
+    "read_model",
+    "write_model",
+]
