@@ -51,6 +51,11 @@ def _number(record: dict[str, Any], key: str, where: str) -> float:
     return float(value)
 
 
+def _non_negative(value: float, where: str) -> None:
+    if value < 0:
+        raise InputError(f"The model JSON field '{where}' must not be negative, not {value!r}.")
+
+
 def _section(record: dict[str, Any], key: str) -> Any:
     if key not in record:
         raise InputError(f"The model JSON has no field '{key}'.")
@@ -73,6 +78,8 @@ def model_from_dict(record: Any) -> PendulumModel:
     if not isinstance(frozen_record, dict):
         raise InputError("The model JSON field 'frozen_mass' must be an object.")
     frozen = FrozenMass(*(_number(frozen_record, k, "frozen_mass") for k in ("m", "L", "I")))
+    _non_negative(frozen.m, "frozen_mass.m")
+    _non_negative(frozen.I, "frozen_mass.I")
     pendulum_records = _section(record, "pendulums")
     if not isinstance(pendulum_records, list) or not pendulum_records:
         raise InputError("The model JSON field 'pendulums' must be a non-empty list.")
@@ -81,6 +88,7 @@ def model_from_dict(record: Any) -> PendulumModel:
         if not isinstance(p, dict):
             raise InputError(f"The model JSON field 'pendulums[{i}]' must be an object.")
         pendulums.append(Pendulum(*(_number(p, k, f"pendulums[{i}]") for k in ("m", "L", "l"))))
+        _non_negative(pendulums[-1].m, f"pendulums[{i}].m")
         if pendulums[-1].l <= 0:
             raise InputError(f"The model JSON field 'pendulums[{i}].l' must be positive.")
     elevation = None
