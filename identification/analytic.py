@@ -26,7 +26,9 @@ def bessel_roots(n: int) -> np.ndarray:
     return jnp_zeros(1, n)
 
 
-def cylinder_frequencies(radius: float, depth: float, n: int, g: float = DEFAULT_GRAVITY) -> np.ndarray:
+def cylinder_frequencies(
+    radius: float, depth: float, n: int, g: float = DEFAULT_GRAVITY
+) -> np.ndarray:
     """ω_n [rad/s] of the antisymmetric (m = 1) modes: ω² = (g ξ/R) tanh(ξ h/R)."""
     xi = bessel_roots(n)
     return np.sqrt(g * xi / radius * np.tanh(xi * depth / radius))
@@ -57,9 +59,7 @@ def cylinder_wall_elevation_gains(radius: float, n: int) -> np.ndarray:
     return 2 * radius / (xi**2 - 1)
 
 
-def box_frequencies(
-    length: float, depth: float, n: int, g: float = DEFAULT_GRAVITY
-) -> np.ndarray:
+def box_frequencies(length: float, depth: float, n: int, g: float = DEFAULT_GRAVITY) -> np.ndarray:
     """ω_n [rad/s] of a rectangular tank along its length: ω² = g k tanh(k h), k = (2n−1)π/L."""
     k = (2 * np.arange(1, n + 1) - 1) * np.pi / length
     return np.sqrt(g * k * np.tanh(k * depth))

@@ -47,7 +47,9 @@ def _number(record: dict[str, Any], key: str, where: str) -> float:
         raise InputError(f"The model JSON has no field '{where}.{key}'.")
     value = record[key]
     if not isinstance(value, int | float) or isinstance(value, bool) or not math.isfinite(value):
-        raise InputError(f"The model JSON field '{where}.{key}' must be a finite number, not {value!r}.")
+        raise InputError(
+            f"The model JSON field '{where}.{key}' must be a finite number, not {value!r}."
+        )
     return float(value)
 
 
@@ -101,7 +103,9 @@ def model_from_dict(record: Any) -> PendulumModel:
                 D=np.asarray(out["D"], dtype=float).reshape(-1),
             )
         except (KeyError, TypeError, ValueError) as exc:
-            raise InputError(f"The model JSON field 'elevation_output' is malformed: {exc}.") from exc
+            raise InputError(
+                f"The model JSON field 'elevation_output' is malformed: {exc}."
+            ) from exc
     known = {"density", "g"}
     return PendulumModel(
         frozen=frozen,

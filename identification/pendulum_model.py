@@ -29,7 +29,7 @@ class FrozenMass:
 
     m: float
     L: float
-    I: float  # noqa: E741 - the paper's symbol
+    I: float
 
 
 @dataclass(frozen=True)
@@ -38,7 +38,7 @@ class Pendulum:
 
     m: float
     L: float
-    l: float  # noqa: E741 - the paper's symbol
+    l: float
 
     @property
     def mass_depth(self) -> float:

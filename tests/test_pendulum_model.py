@@ -12,7 +12,12 @@ from sloshtray.identification.analytic import (
     cylinder_pendulum_masses,
 )
 from sloshtray.identification.errors import InputError
-from sloshtray.identification.model_json import model_from_dict, model_to_dict, read_model, write_model
+from sloshtray.identification.model_json import (
+    model_from_dict,
+    model_to_dict,
+    read_model,
+    write_model,
+)
 
 
 def transfer_matrix_from_lagrange(model, omega, pivot_height):
