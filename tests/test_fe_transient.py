@@ -1,0 +1,132 @@
+"""HHT-α integrator against closed-form responses, then the FE transient against the FE's own physics.
+
+Generic systems first (energy, spectral radius, order of accuracy, the singular-mass DAE), so the
+integrator is checked independently of the FE; then the FE model under prescribed container motion.
+"""
+
+import numpy as np
+import pytest
+import scipy.linalg as la
+
+from sloshtray.identification.errors import InputError
+from sloshtray.identification.hht_integrator import (
+    HHTIntegrator,
+    amplification_matrix,
+    spectral_radius,
+    time_step,
+)
+
+
+def random_system(n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """A symmetric positive-definite pair (M, K) with coupled (non-diagonal) matrices."""
+    rng = np.random.default_rng(seed)
+    A, B = rng.normal(size=(n, n)), rng.normal(size=(n, n))
+    return A @ A.T + n * np.eye(n), B @ B.T + 0.1 * np.eye(n)
+
+
+def energy(M, K, x, v):
+    return 0.5 * np.einsum("ti,ij,tj->t", v, M, v) + 0.5 * np.einsum("ti,ij,tj->t", x, K, x)
+
+
+def test_trapezoidal_rule_conserves_energy_over_100_periods():
+    M, K = random_system(6, seed=1)
+    omega = np.sqrt(la.eigh(K, M, eigvals_only=True))
+    dt = time_step(omega.max(), steps_per_period=20)
+    steps = int(100 * 2 * np.pi / omega.min() / dt)
+    rng = np.random.default_rng(2)
+    integrator = HHTIntegrator(M, K, np.zeros((6, 1)), dt, alpha=0.0)
+    result = integrator.run(np.zeros(steps), x0=rng.normal(size=6), v0=rng.normal(size=6))
+    E = energy(M, K, result.y, result.yd)
+    assert np.max(np.abs(E / E[0] - 1)) < 1e-6
+
+
+def test_trapezoidal_rule_conserves_energy_with_a_singular_mass_matrix():
+    """Two algebraic (massless) DOFs: the energy of the condensed system is conserved."""
+    M, K = random_system(6, seed=3)
+    M[4:, :] = 0.0
+    M[:, 4:] = 0.0
+    d = slice(0, 4)
+    schur = K[d, d] - K[d, 4:] @ np.linalg.solve(K[4:, 4:], K[4:, d])
+    omega = np.sqrt(la.eigh(schur, M[d, d], eigvals_only=True))
+    dt = time_step(omega.max(), steps_per_period=20)
+    steps = int(100 * 2 * np.pi / omega.min() / dt)
+    integrator = HHTIntegrator(M, K, np.zeros((6, 1)), dt, alpha=0.0)
+    x0 = np.r_[1.0, -0.5, 0.3, 0.2, 0.0, 0.0]
+    result = integrator.run(np.zeros(steps), x0=x0, v0=np.r_[0.1, 0.2, 0.0, -0.3, 0.0, 0.0])
+    constraint = result.y @ K[4:, :].T
+    assert np.max(np.abs(constraint)) < 1e-10 * np.abs(K).max()
+    E = energy(M, K, result.y, result.yd)
+    assert np.max(np.abs(E / E[0] - 1)) < 1e-6
+
+
+def test_spectral_radius_limits_of_the_scheme():
+    """ρ = 1 for α = 0 at any ωΔt; ρ∞ = (1 + α)/(1 − α) (Hilber, Hughes & Taylor 1977)."""
+    for omega_dt in (0.1, 1.0, 10.0, 1e4):
+        assert spectral_radius(omega_dt, 0.0) == pytest.approx(1.0, abs=1e-12)
+    for alpha in (-0.05, -0.1, -1 / 3):
+        assert spectral_radius(1e6, alpha) == pytest.approx((1 + alpha) / (1 - alpha), rel=1e-3)
+    assert amplification_matrix(0.0, -0.1)[0, 0] == pytest.approx(1.0)
+
+
+def test_hht_damps_the_highest_mode_and_spares_the_lowest():
+    """Amplitude loss per period of the lowest mode vs per step of the highest, against ρ(ωΔt)."""
+    alpha = -0.1
+    omega = np.array([1.0, 2000.0])
+    steps_per_period = 40
+    dt = time_step(omega[0], steps_per_period)  # the highest mode is far from resolved
+    periods = 20
+    steps = periods * steps_per_period + 1
+    integrator = HHTIntegrator(np.eye(2), np.diag(omega**2), np.zeros((2, 1)), dt, alpha=alpha)
+    result = integrator.run(np.zeros(steps), x0=np.ones(2))
+    amplitude_low = np.sqrt(result.y[:, 0] ** 2 + (result.yd[:, 0] / omega[0]) ** 2)
+    loss_per_period = 1 - (amplitude_low[-1] / amplitude_low[0]) ** (1 / periods)
+    expected_low = 1 - spectral_radius(omega[0] * dt, alpha) ** steps_per_period
+    assert loss_per_period == pytest.approx(expected_low, rel=0.05)
+    assert loss_per_period < 1e-3
+    # Highest mode: once the spurious root has died out, x_k follows the dominant complex pair λ:
+    # x_{k+2} = 2 Re(λ) x_{k+1} − |λ|² x_k. Fit that recurrence; |λ| is the decay factor per step.
+    high = result.y[10:40, 1]
+    (_, q), *_ = np.linalg.lstsq(np.c_[high[1:-1], high[:-2]], high[2:], rcond=None)
+    rate = np.sqrt(-q)
+    assert rate == pytest.approx(spectral_radius(omega[1] * dt, alpha), rel=1e-3)
+    assert rate == pytest.approx((1 + alpha) / (1 - alpha), rel=1e-3)
+
+
+def pulse_response(omega: float, T: float, t: np.ndarray) -> np.ndarray:
+    """Exact x(t) of ẍ + ω²x = sin²(πt/T) for t < T (then free vibration), from rest."""
+    Om = 2 * np.pi / T
+
+    def during(s):
+        x = (1 - np.cos(omega * s)) / (2 * omega**2) - (np.cos(Om * s) - np.cos(omega * s)) / (
+            2 * (omega**2 - Om**2)
+        )
+        xd = np.sin(omega * s) / (2 * omega) - (
+            -Om * np.sin(Om * s) + omega * np.sin(omega * s)
+        ) / (2 * (omega**2 - Om**2))
+        return x, xd
+
+    xT, vT = during(T)
+    x_in, _ = during(t)
+    x_after = xT * np.cos(omega * (t - T)) + vT / omega * np.sin(omega * (t - T))
+    return np.where(t < T, x_in, x_after)
+
+
+@pytest.mark.parametrize("alpha", [0.0, -0.1])
+def test_second_order_convergence_on_a_pulse(alpha):
+    omega, T, t_end = 2 * np.pi * 1.3, 0.5, 2.0
+    errors = []
+    for steps_per_period in (16, 32, 64):
+        dt = t_end / round(t_end / time_step(omega, steps_per_period))
+        t = dt * np.arange(round(t_end / dt) + 1)
+        u = np.where(t < T, np.sin(np.pi * t / T) ** 2, 0.0)
+        result = HHTIntegrator([[1.0]], [[omega**2]], [[1.0]], dt, alpha=alpha).run(u)
+        errors.append(np.max(np.abs(result.y[:, 0] - pulse_response(omega, T, result.t))))
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert np.all(np.abs(orders - 2) < 0.15), orders
+
+
+def test_bad_parameters_are_input_errors():
+    with pytest.raises(InputError, match="alpha"):
+        HHTIntegrator([[1.0]], [[1.0]], [[1.0]], 0.1, alpha=-0.5)
+    with pytest.raises(InputError, match="time step"):
+        HHTIntegrator([[1.0]], [[1.0]], [[1.0]], 0.0)
