@@ -1,0 +1,76 @@
+"""The UR3e MJCF against the published facts: DH forward kinematics, limits, keyframe, servos."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import pytest
+
+from sloshtray.sim.ur3e_kinematics import (
+    ACTUATOR_NAMES,
+    ATTACHMENT_SITE,
+    JOINT_NAMES,
+    MAX_JOINT_SPEED,
+    SPEED_LIMIT_NUMERIC,
+    dh_transform,
+    forward_kinematics,
+    robot_path,
+)
+
+# Menagerie universal_robots_ur5e/ur5e.xml keyframe "home", as written there.
+MENAGERIE_HOME = np.array([-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.0])
+
+
+@pytest.fixture(scope="module")
+def model() -> mujoco.MjModel:
+    return mujoco.MjModel.from_xml_path(str(robot_path()))
+
+
+def test_flange_site_is_dh_frame_6(model: mujoco.MjModel) -> None:
+    data = mujoco.MjData(model)
+    site = model.site(ATTACHMENT_SITE).id
+    rng = np.random.default_rng(20261213)
+    worst = 0.0
+    for _ in range(200):
+        q = rng.uniform(model.jnt_range[:, 0], model.jnt_range[:, 1])
+        data.qpos[:] = q
+        mujoco.mj_kinematics(model, data)
+        expected = forward_kinematics(q)
+        worst = max(
+            worst,
+            np.abs(data.site_xpos[site] - expected[:3, 3]).max(),
+            np.abs(data.site_xmat[site].reshape(3, 3) - expected[:3, :3]).max(),
+        )
+    assert worst < 1e-9
+
+
+def test_dh_zero_pose_is_the_published_straight_arm() -> None:
+    # UR zero pose: arm stretched along -x of the base, flange d1 - d5 high, a2 + a3 out, d4 + d6 aside.
+    pose = forward_kinematics(np.zeros(6))
+    np.testing.assert_allclose(pose[:3, 3], [-0.45675, -0.22315, 0.0665], atol=1e-12)
+    assert np.hypot(0.24355 + 0.2132, 0.13105 + 0.0921) == pytest.approx(0.508, abs=5e-4)
+    np.testing.assert_allclose(
+        dh_transform(0.3, 0.0, 0.0, 0.0)[:2, :2],
+        [[np.cos(0.3), -np.sin(0.3)], [np.sin(0.3), np.cos(0.3)]],
+    )
+
+
+def test_names_limits_and_keyframe(model: mujoco.MjModel) -> None:
+    assert [model.joint(i).name for i in range(model.njnt)] == list(JOINT_NAMES)
+    assert [model.actuator(i).name for i in range(model.nu)] == list(ACTUATOR_NAMES)
+    two_pi = 2 * np.pi
+    expected_range = np.array([two_pi, two_pi, np.pi, two_pi, two_pi, two_pi])
+    np.testing.assert_allclose(
+        model.jnt_range, np.column_stack([-expected_range, expected_range]), rtol=0, atol=1e-12
+    )
+    assert model.jnt_limited.all()
+    np.testing.assert_allclose(model.numeric(SPEED_LIMIT_NUMERIC).data, MAX_JOINT_SPEED, atol=1e-12)
+    np.testing.assert_allclose(MAX_JOINT_SPEED, np.radians([180, 180, 180, 360, 360, 360]))
+    np.testing.assert_allclose(model.key("home").qpos, MENAGERIE_HOME, atol=5e-5)
+    np.testing.assert_allclose(model.key("home").ctrl, MENAGERIE_HOME, atol=5e-5)
+    np.testing.assert_allclose(model.actuator_forcerange[:, 1], [54, 54, 28, 9, 9, 9])
+    assert model.opt.integrator == mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    # Published masses [UR-DH] and the ROS2 base mass.
+    assert model.body_mass.sum() == pytest.approx(
+        2.0 + 1.98 + 3.4445 + 1.437 + 0.871 + 0.805 + 0.261
+    )
