@@ -7,6 +7,7 @@ the polyhedron (divergence theorem on the triangles).
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -27,7 +28,11 @@ class SurfaceMesh:
     def read(cls, path: Path) -> SurfaceMesh:
         """The checked surface in the file ``path``; raises InputError if unreadable, open or bad."""
         try:
-            data = meshio.read(path)
+            with (
+                warnings.catch_warnings()
+            ):  # meshio's STL reader probes binary first and may overflow
+                warnings.simplefilter("ignore", RuntimeWarning)
+                data = meshio.read(path)
         except Exception as exc:
             raise InputError(f"mesh: cannot read the surface file {str(path)!r} ({exc})") from None
         triangles = [block.data for block in data.cells if block.type == "triangle"]
