@@ -34,6 +34,8 @@ from scipy.sparse.linalg import splu
 
 from .errors import InputError
 
+_MASS_FLOOR = 1e-12  # relative row sum of M below which a DOF counts as massless (algebraic)
+
 
 def newmark_parameters(alpha: float) -> tuple[float, float]:
     """(β, γ) of the HHT-α scheme: β = (1 − α)²/4, γ = 1/2 − α."""
@@ -81,8 +83,10 @@ class HHTIntegrator:
     """HHT-α for M ẍ + K x = B u(t) with a fixed step Δt; the effective matrix is factorised once.
 
     ``M`` and ``K`` are (n, n) symmetric matrices (dense or scipy.sparse), ``B`` the (n, m) load
-    shapes: the load at step k is f_k = B u_k. Rows of M that are entirely zero mark algebraic DOFs
-    (see the module docstring).
+    shapes: the load at step k is f_k = B u_k. The DOFs that carry mass (``differential``, default:
+    the rows of M whose absolute sum exceeds 1e-12 of the largest, so that assembly round-off does not
+    count) are the differential ones, the rest algebraic (see the module docstring); M is restricted to
+    the differential DOFs.
     """
 
     def __init__(
@@ -92,19 +96,26 @@ class HHTIntegrator:
         B: npt.ArrayLike | sp.sparray,
         dt: float,
         alpha: float = -0.05,
+        differential: npt.ArrayLike | None = None,
     ) -> None:
         if not dt > 0.0:
             raise InputError(f"The time step must be positive, not {dt!r} s.")
         self.beta, self.gamma = newmark_parameters(alpha)
         self.alpha, self.dt = float(alpha), float(dt)
-        self.M = sp.csc_array(M)
+        M = sp.csc_array(M)
         self.K = sp.csc_array(K)
         self.B = sp.csr_array(B) if sp.issparse(B) else np.atleast_2d(np.asarray(B, dtype=float))
-        if self.B.shape[0] != self.M.shape[0]:  # a single load vector given as a row
+        if self.B.shape[0] != M.shape[0]:  # a single load vector given as a row
             self.B = self.B.T
-        mass_rows = np.asarray(abs(self.M).sum(axis=1)).ravel()
-        self.differential = mass_rows > 0.0
+        self.differential = np.zeros(M.shape[0], dtype=bool)
+        if differential is None:
+            mass_rows = np.asarray(abs(M).sum(axis=1)).ravel()
+            self.differential[mass_rows > _MASS_FLOOR * mass_rows.max()] = True
+        else:
+            self.differential[np.asarray(differential)] = True
         self.algebraic = ~self.differential
+        keep = sp.diags_array(self.differential.astype(float))
+        self.M = sp.csc_array(keep @ M @ keep)
         effective = self.M + (1.0 + alpha) * self.beta * dt**2 * self.K
         self._effective = splu(sp.csc_array(effective))
         d, a = self.differential, self.algebraic

@@ -130,3 +130,124 @@ def test_bad_parameters_are_input_errors():
         HHTIntegrator([[1.0]], [[1.0]], [[1.0]], 0.1, alpha=-0.5)
     with pytest.raises(InputError, match="time step"):
         HHTIntegrator([[1.0]], [[1.0]], [[1.0]], 0.0)
+
+
+# --- The FE model under prescribed container motion -------------------------------------------------
+
+from sloshtray.identification.container import load_container  # noqa: E402
+from sloshtray.identification.fe_model import build_fe_model  # noqa: E402
+from sloshtray.identification.fe_transient import (  # noqa: E402
+    highest_mode_of_interest,
+    simulate_fe_transient,
+)
+from sloshtray.identification.harmonic_response import harmonic_response  # noqa: E402
+
+PIVOT = 0.234
+
+
+@pytest.fixture(scope="module")
+def cylinder_fe():
+    """The cylinder preset (R 40 mm, h 50 mm) on its default axisymmetric P2 mesh."""
+    return build_fe_model(load_container("cylinder"), "axisymmetric")
+
+
+def test_fe_free_vibration_conserves_energy_with_alpha_zero(cylinder_fe):
+    """Free sloshing from a random surface state: ½ṗᵀ(M_s/g)ṗ + ½pᵀKp over 100 first-mode periods."""
+    model = cylinder_fe
+    M, K = (model.M_s / model.g).toarray(), model.K.toarray()
+    omega_1 = np.sqrt(model.g * model.condensation.eigenvalues[0])
+    end = 100 * 2 * np.pi / omega_1
+    dt = time_step(highest_mode_of_interest(model), 32)
+    steps = int(end / dt) + 1
+    x0 = np.zeros(model.n_dofs)
+    x0[model.surface_dofs] = np.random.default_rng(5).normal(size=model.surface_dofs.size)
+    loads = np.zeros((model.n_dofs, 1))
+    integrator = HHTIntegrator(
+        model.M_s / model.g, model.K, loads, dt, alpha=0.0, differential=model.surface_dofs
+    )
+    result = integrator.run(np.zeros(steps), x0=x0)
+    E = energy(M, K, result.y, result.yd)
+    assert np.max(np.abs(E / E[0] - 1)) < 1e-6
+
+
+def exact_fe_pulse(model, duration, t):
+    """Exact semi-discrete F_x(t) for ẍ_P = sin²(πt/T), t < T: static part plus the complete modal sum.
+
+    From the free-surface condensation (H2): the condensed modes obey q̈_n + ω_n² q_n = g ρ ẍ_P U_n,
+    and F_x = ρ ẍ_P s + Σ V_n q_n with U, V the modal loads of sway_load and force_x.
+    """
+    condensation = model.condensation
+    rho, g = model.density, model.g
+    U = condensation.modal_loads(model.sway_load)[:, 0]
+    V = condensation.modal_loads(model.force_x)[:, 0]
+    lam = condensation.eigenvalues
+    static = condensation.transfer(model.force_x, model.sway_load, [0.0])[0, 0, 0] - V @ (U / lam)
+    acceleration = np.where(t < duration, np.sin(np.pi * t / duration) ** 2, 0.0)
+    q = np.array(
+        [
+            g * rho * u * pulse_response(np.sqrt(g * l), duration, t)
+            for u, l in zip(U, lam, strict=True)
+        ]
+    )
+    return rho * acceleration * static + V @ q
+
+
+@pytest.mark.parametrize("alpha", [0.0, -0.05])
+def test_fe_sway_impulse_converges_with_order_two(cylinder_fe, alpha):
+    T, end = 0.3, 1.0
+    motion_t = np.linspace(0.0, T, 3001)
+    pulse = np.sin(np.pi * motion_t / T) ** 2
+    zero = np.zeros_like(motion_t)
+    errors = []
+    for steps_per_period in (16, 32, 64):
+        result = simulate_fe_transient(
+            cylinder_fe,
+            motion_t,
+            pulse,
+            zero,
+            zero,
+            PIVOT,
+            end_time=end,
+            alpha=alpha,
+            steps_per_period=steps_per_period,
+        )
+        exact = exact_fe_pulse(cylinder_fe, T, result.t)
+        errors.append(np.max(np.abs(result.force_x - exact)) / np.max(np.abs(exact)))
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    assert errors[-1] < 2e-3
+    assert np.all(np.abs(orders - 2) < 0.2), (errors, orders)
+
+
+def smoothstep(tau):
+    """C³ ramp from 0 to 1 on [0, 1] and its first two derivatives."""
+    tau = np.clip(tau, 0.0, 1.0)
+    s = tau**4 * (35 - 84 * tau + 70 * tau**2 - 20 * tau**3)
+    ds = 140 * tau**3 * (1 - tau) ** 3
+    dds = 420 * tau**2 * (1 - tau) ** 2 * (1 - 2 * tau)
+    return s, ds, dds
+
+
+def test_harmonic_sway_steady_state_reproduces_the_harmonic_analysis(cylinder_fe):
+    """x_P = s(t) sin ωt, ramped up smoothly over 12 periods; F_x then oscillates with H_xx(ω) x̂."""
+    model = cylinder_fe
+    omega = 2 * np.pi * 4.5  # between the first two sloshing modes
+    period = 2 * np.pi / omega
+    ramp, end = 12 * period, 24 * period
+    t = np.linspace(0.0, end, 24 * 400 + 1)
+    s, ds, dds = smoothstep(t / ramp)
+    ds, dds = ds / ramp, dds / ramp**2
+    xdd = (
+        dds * np.sin(omega * t)
+        + 2 * ds * omega * np.cos(omega * t)
+        - s * omega**2 * np.sin(omega * t)
+    )
+    zero = np.zeros_like(t)
+    result = simulate_fe_transient(
+        model, t, xdd, zero, zero, PIVOT, alpha=0.0, highest_mode=omega, steps_per_period=400
+    )
+    window = result.t > end - 10 * period
+    basis = np.column_stack([np.sin(omega * result.t), np.cos(omega * result.t)])[window]
+    (in_phase, quadrature), *_ = np.linalg.lstsq(basis, result.force_x[window], rcond=None)
+    H_xx = harmonic_response(model, [omega], PIVOT).H_xx[0]
+    assert in_phase == pytest.approx(H_xx, rel=1e-3)
+    assert abs(quadrature) < 1e-3 * abs(H_xx)

@@ -1,0 +1,206 @@
+"""The liquid's FE model under a prescribed container motion, integrated in time by HHT-α (paper Sect. 2.1).
+
+The container moves rigidly: its pivot P (a height L_P above the free surface on the axis) along x,
+and a pitch φ about +y through P. Linearised, a wall point at (x, z) accelerates by
+a = (ẍ_P + (z − L_P) φ̈, 0, −x φ̈), so the wall condition ∂p/∂n = −ρ a·n gives the load
+
+    K p + (1/g) M_s p̈ = ρ ẍ_P(t) · sway_load + ρ φ̈(t) · pitch_load(L_P)
+
+(DESIGN.md signs). M_s is singular: only the free-surface DOFs carry mass, the others are quasi-static.
+:class:`HHTIntegrator` integrates the system as the index-1 DAE it is; that is HHT-α on the exact
+condensation onto the free surface (see its docstring), so the numerical damping acts on the sloshing
+modes only and damps just the ones the step does not resolve. The step gives ``steps_per_period``
+steps to the highest mode of interest: by default the third sway-excitable sloshing mode (the paper's
+model keeps three; Sect. 5.3).
+
+Outputs per step: the liquid's force F_x and torque M_y about P (eq. 5; dynamic pressure only, so no
+static torque), and the relative surface elevation Δη = p/(ρg) + x φ (Sect. 5.4) at chosen points
+(default the two wall points on the motion axis) and, at a few instants, over the whole surface.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+import numpy.typing as npt
+import scipy.sparse as sp
+from scipy.interpolate import CubicSpline
+
+from .errors import InputError
+from .hht_integrator import HHTIntegrator, time_step
+
+DEFAULT_ALPHA = -0.05  # slight numerical damping (ρ∞ = 0.905)
+DEFAULT_STEPS_PER_PERIOD = 32
+DEFAULT_MODES_OF_INTEREST = 3
+_PARTICIPATION_FLOOR = 1e-8  # relative modal mass below which a mode counts as not sway-excitable
+_SNAPSHOT_ANGLES = 48  # azimuthal resolution of axisymmetric snapshots
+
+
+class SloshFEModel(Protocol):
+    """The part of ``fe_model.FEModel`` used here."""
+
+    kind: str
+    density: float
+    g: float
+    K: sp.csr_matrix
+    M_s: sp.csr_matrix
+    sway_load: np.ndarray
+    force_x: np.ndarray
+    surface_dofs: np.ndarray
+    surface_points: np.ndarray
+    wall_points: np.ndarray
+
+    def torque_y(self, pivot_height: float) -> np.ndarray: ...
+    def pitch_load(self, pivot_height: float) -> np.ndarray: ...
+    def elevation_operator(self, points: npt.ArrayLike) -> sp.csr_matrix: ...
+
+
+@dataclass(frozen=True)
+class FETransientResult:
+    """Time histories of the FE transient (one row per step) and surface snapshots."""
+
+    t: np.ndarray  # (T,) [s]
+    force_x: np.ndarray  # F_x [N]
+    torque_y: np.ndarray  # M_y about the pivot [N m]
+    points: np.ndarray  # (P, 2) elevation points (x, y) [m]
+    elevation: np.ndarray  # (T, P) Δη [m]
+    snapshot_times: np.ndarray  # (k,) [s], the steps nearest the requested instants
+    snapshot_points: np.ndarray  # (S, 2) (x, y) [m]
+    snapshots: np.ndarray  # (k, S) Δη [m]
+    time_step: float  # [s]
+    alpha: float
+    highest_mode_hz: float  # the mode the step resolves
+
+
+def sloshing_frequencies(model: SloshFEModel) -> tuple[np.ndarray, np.ndarray]:
+    """Sloshing frequencies ω_n [rad/s] (ascending, zero mode left out) and their sway modal mass [kg]."""
+    condensation = model.condensation  # type: ignore[attr-defined]
+    keep = ~condensation.zero_modes
+    lam = condensation.eigenvalues[keep]
+    participation = condensation.modal_loads(model.sway_load)[keep, 0]
+    return np.sqrt(model.g * lam), model.density * participation**2 / lam
+
+
+def highest_mode_of_interest(model: SloshFEModel, modes: int = DEFAULT_MODES_OF_INTEREST) -> float:
+    """ω [rad/s] of the ``modes``-th sway-excitable sloshing mode (fewer if the model has fewer)."""
+    omega, modal_mass = sloshing_frequencies(model)
+    excitable = omega[modal_mass > _PARTICIPATION_FLOOR * modal_mass.max()]
+    return float(excitable[min(modes, excitable.size) - 1])
+
+
+def snapshot_operator(model: SloshFEModel) -> tuple[np.ndarray, sp.csr_matrix]:
+    """Points (S, 2) covering the free surface and the map p -> p at those points.
+
+    The points are the free-surface DOFs themselves: for the axisymmetric model (p = P(r) cos mθ) the
+    DOF radii swept over the azimuth, for a half model the DOFs and their mirror images.
+    """
+    dofs = np.asarray(model.surface_dofs)
+    points = np.asarray(model.surface_points, dtype=float)
+    n = model.K.shape[0]
+    if model.kind == "axisymmetric":
+        order = int(model.azimuthal_order or 0)  # type: ignore[attr-defined]
+        theta = np.linspace(0.0, 2 * np.pi, _SNAPSHOT_ANGLES, endpoint=False)
+        r = points[:, 0]
+        xy = np.column_stack(
+            [np.outer(np.cos(theta), r).ravel(), np.outer(np.sin(theta), r).ravel()]
+        )
+        weights = np.repeat(np.cos(order * theta), r.size)
+        columns = np.tile(dofs, theta.size)
+        if order > 0:  # P = 0 on the axis: add the centre once
+            xy, weights, columns = (
+                np.vstack([xy, [0.0, 0.0]]),
+                np.r_[weights, 0.0],
+                np.r_[columns, 0],
+            )
+    elif getattr(model, "half", False):
+        mirrored = points[:, 1] > 1e-12 * float(np.ptp(points[:, 0]))
+        xy = np.vstack([points, points[mirrored] * [1.0, -1.0]])
+        columns = np.r_[dofs, dofs[mirrored]]
+        weights = np.ones(columns.size)
+    else:
+        xy, columns, weights = points, dofs, np.ones(dofs.size)
+    operator = sp.csr_matrix((weights, (np.arange(columns.size), columns)), shape=(columns.size, n))
+    return xy, operator
+
+
+def _resample(t: np.ndarray, values: np.ndarray, t_new: np.ndarray) -> np.ndarray:
+    """Cubic-spline values at t_new; held at the last value beyond t[-1] (the container at rest)."""
+    spline = CubicSpline(t, values)
+    return np.where(t_new <= t[-1], spline(np.minimum(t_new, t[-1])), values[-1])
+
+
+def simulate_fe_transient(
+    model: SloshFEModel,
+    t: npt.ArrayLike,
+    xdd_P: npt.ArrayLike,
+    phi: npt.ArrayLike,
+    phidd: npt.ArrayLike,
+    pivot_height: float,
+    *,
+    end_time: float | None = None,
+    points: npt.ArrayLike | None = None,
+    snapshot_times: npt.ArrayLike = (),
+    alpha: float = DEFAULT_ALPHA,
+    steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+    highest_mode: float | None = None,
+) -> FETransientResult:
+    """Integrate the FE model from rest under the pivot motion ẍ_P(t), φ(t), φ̈(t) [SI units].
+
+    The motion samples (any grid) are interpolated onto the integrator's grid; after t[-1] (up to
+    ``end_time``, default t[-1]) the container stays where the motion ends, with ẍ_P = φ̈ = 0.
+    ``highest_mode`` [rad/s] overrides :func:`highest_mode_of_interest` for the step.
+    """
+    t = np.asarray(t, dtype=float)
+    xdd_P, phi, phidd = (np.asarray(a, dtype=float) for a in (xdd_P, phi, phidd))
+    if t.ndim != 1 or t.size < 4 or np.any(np.diff(t) <= 0):
+        raise InputError(
+            "The motion's time samples t must be at least 4 strictly increasing values."
+        )
+    if not (xdd_P.shape == phi.shape == phidd.shape == t.shape):
+        raise InputError("The motion arrays xdd_P, phi and phidd must have the shape of t.")
+    end_time = float(t[-1] if end_time is None else end_time)
+    if end_time < t[-1]:
+        raise InputError(f"end_time {end_time!r} s lies before the end of the motion {t[-1]!r} s.")
+    omega_max = highest_mode_of_interest(model) if highest_mode is None else float(highest_mode)
+    dt_max = time_step(omega_max, steps_per_period)
+    steps = int(np.ceil((end_time - t[0]) / dt_max))
+    dt = (end_time - t[0]) / steps
+    grid = t[0] + dt * np.arange(steps + 1)
+    rho, g = model.density, model.g
+    loads = np.column_stack([model.sway_load, model.pitch_load(pivot_height)])
+    inputs = rho * np.column_stack([_resample(t, xdd_P, grid), _resample(t, phidd, grid)])
+    points = model.wall_points if points is None else np.atleast_2d(np.asarray(points, float))
+    snapshot_xy, snapshot_map = snapshot_operator(model)
+    output = sp.vstack(
+        [
+            sp.csr_matrix(model.force_x[None, :]),
+            sp.csr_matrix(model.torque_y(pivot_height)[None, :]),
+            model.elevation_operator(points) / (rho * g),
+            snapshot_map / (rho * g),
+        ]
+    ).tocsr()
+    integrator = HHTIntegrator(
+        model.M_s / g, model.K, loads, dt, alpha=alpha, differential=model.surface_dofs
+    )
+    y = integrator.run(inputs, output=output, t0=float(t[0])).y
+    pitch = _resample(t, phi, grid)
+    n_points = len(points)
+    elevation = y[:, 2 : 2 + n_points] + pitch[:, None] * points[:, 0]
+    which = np.unique(np.searchsorted(grid, np.asarray(snapshot_times, float).ravel() - dt / 2))
+    which = which[which <= steps]
+    snapshots = y[which, 2 + n_points :] + pitch[which, None] * snapshot_xy[:, 0]
+    return FETransientResult(
+        t=grid,
+        force_x=y[:, 0],
+        torque_y=y[:, 1],
+        points=points,
+        elevation=elevation,
+        snapshot_times=grid[which],
+        snapshot_points=snapshot_xy,
+        snapshots=snapshots,
+        time_step=dt,
+        alpha=alpha,
+        highest_mode_hz=omega_max / (2 * np.pi),
+    )
