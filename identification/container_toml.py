@@ -46,7 +46,7 @@ def container_fields(path: Path) -> dict[str, Any]:
     for key in data:
         if key not in allowed:
             raise InputError(
-                f"field {key!r} is unknown for a {kind} container; its fields are {', '.join(allowed)}"
+                f"field {key!r} is unknown for the kind {kind!r}; its fields are {', '.join(allowed)}"
             )
     fields: dict[str, Any] = {
         "name": name,
