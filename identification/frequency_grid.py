@@ -16,7 +16,7 @@ import numpy.typing as npt
 from .errors import InputError
 
 DEFAULT_COUNT = 60  # points before the bands are removed
-DEFAULT_BAND = 0.05  # half-width of a left-out band, relative to the peak frequency
+DEFAULT_BAND = 0.08  # half-width of a left-out band, relative to the peak frequency
 DEFAULT_MARGIN = 0.10  # the frequency of interest lies this much (relative) above the N-th mode
 
 

@@ -12,6 +12,7 @@ far above the surface (L_P ≫ ℓ) makes H_φφ swamp the objective.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -64,15 +65,18 @@ def fit_pendulum_model(
     lengths: npt.ArrayLike,
     scales: TransferScales,
     density: float,
-    theta0: npt.ArrayLike | None = None,
+    starts: Sequence[npt.ArrayLike] = (),
 ) -> PendulumFit:
-    """Minimise (14) subject to (15) for fixed pendulum lengths l_i [m]; ρV = ``scales.liquid_mass``."""
+    """Minimise (14) subject to (15) for fixed pendulum lengths l_i [m]; ρV = ``scales.liquid_mass``.
+
+    SLSQP starts from the paper's initial guess and from each of ``starts`` (e.g. the modal
+    estimate); the lowest objective wins (the first on a tie), so the result is deterministic.
+    """
     lengths = np.asarray(lengths, dtype=float)
     n = lengths.size
     g = scales.g
     target = data.stacked() / scales.s[:, None]  # (3, K)
     ref = reference_magnitudes(scales, n)
-    u0 = (initial_theta(scales.liquid_mass, n) if theta0 is None else np.asarray(theta0)) / ref
 
     def objective(u: np.ndarray) -> tuple[float, np.ndarray]:
         theta = u * ref
@@ -90,17 +94,22 @@ def fit_pendulum_model(
         "jac": lambda u: np.isin(np.arange(u.size), mass_entries).astype(float)[None, :],
     }
     bounds = [(0.0, None), (None, None), (0.0, None), *[(0.0, None)] * n, *[(None, None)] * n]
-    result = minimize(
-        objective,
-        u0,
-        jac=True,
-        method="SLSQP",
-        bounds=bounds,
-        constraints=[total_mass],
-        options={"ftol": FTOL, "maxiter": MAX_ITERATIONS},
-    )
-    if not np.all(np.isfinite(result.x)):
-        raise SloshtrayError(f"The SLSQP fit of the pendulum model failed: {result.message}")
+    result = None
+    for theta0 in [initial_theta(scales.liquid_mass, n), *starts]:
+        u0 = _feasible(np.asarray(theta0, dtype=float) / ref, mass_entries)
+        trial = minimize(
+            objective,
+            u0,
+            jac=True,
+            method="SLSQP",
+            bounds=bounds,
+            constraints=[total_mass],
+            options={"ftol": FTOL, "maxiter": MAX_ITERATIONS},
+        )
+        if np.all(np.isfinite(trial.x)) and (result is None or trial.fun < result.fun):
+            result = trial
+    if result is None:
+        raise SloshtrayError("The SLSQP fit of the pendulum model failed from every start.")
     theta = result.x * ref
     model = model_from_theta(theta, lengths, density, g)
     fitted = model_transfer_data(model, data.omega, data.pivot_height)
@@ -111,3 +120,12 @@ def fit_pendulum_model(
         iterations=int(result.nit),
         message=str(result.message),
     )
+
+
+def _feasible(u: np.ndarray, mass_entries: np.ndarray) -> np.ndarray:
+    """A start inside the bounds with the masses scaled to fulfil (15c) (u is θ / reference)."""
+    u = u.copy()
+    u[2] = max(u[2], 0.0)
+    masses = np.clip(u[mass_entries], 0.0, None)
+    u[mass_entries] = masses / masses.sum()
+    return u
