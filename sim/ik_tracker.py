@@ -236,7 +236,9 @@ def track_tool_trajectory(
         orientation_errors[k] = rotation_angle(target_rotations[k], achieved_rotations[k])
         if position_errors[k] > position_tolerance or orientation_errors[k] > orientation_tolerance:
             raise InputError(
-                _tracking_failure(ik_model, q, k, dt, target_positions[k], target_rotations[k])
+                _tracking_failure(
+                    ik_model, q[: k + 1], dt, target_positions[k], target_rotations[k]
+                )
             )
     qd = np.gradient(q, dt, axis=0)
     return JointTrajectory(
@@ -254,30 +256,38 @@ def track_tool_trajectory(
 def _tracking_failure(
     ik_model: mujoco.MjModel,
     q: np.ndarray,
-    k: int,
     dt: float,
     target_position: np.ndarray,
     target_rotation: np.ndarray,
 ) -> str:
-    """One sentence on why sample k could not be followed: out of reach, or which limit binds."""
-    time = f"t = {k * dt:.3f} s"
+    """One sentence on why the last sample of q (k + 1 rows) missed its target.
+
+    Out of reach if a static solve from the previous joints cannot reach the target either; otherwise
+    the joint whose speed bound became active first in the run of speed-bound samples ending at k
+    (the lag builds up from there), or the joint at a position limit.
+    """
+    k = len(q) - 1
     try:
         solve_start_configuration(ik_model, target_position, target_rotation, q[k - 1], 1e-6)
     except InputError:
         return (
-            f"The tool target at {time}, position {_format_vector(target_position)} m, is out of the "
-            f"UR3e's reach{_limit_note(ik_model, q[k])}."
+            f"The tool target at t = {k * dt:.3f} s, position {_format_vector(target_position)} m, "
+            f"is out of the UR3e's reach{_limit_note(ik_model, q[k])}."
         )
     max_speed = joint_speed_limits(ik_model)
-    ratio = np.abs(q[k] - q[k - 1]) / (max_speed * dt)
-    joint = int(np.argmax(ratio))
-    if ratio[joint] > 1.0 - 1e-6:
+    ratios = np.abs(np.diff(q, axis=0)) / (max_speed * dt)  # row j: sample j + 1
+    bound = ratios.max(axis=1) > 1.0 - 1e-6
+    if bound[-1]:
+        first = k - 1
+        while first > 0 and bound[first - 1]:
+            first -= 1
+        joint = int(np.argmax(ratios[first]))
         return (
             f"Following the tool target would exceed the speed limit of {JOINT_NAMES[joint]} "
-            f"({max_speed[joint]:.3f} rad/s) at {time}."
+            f"({max_speed[joint]:.3f} rad/s) at t = {(first + 1) * dt:.3f} s."
         )
     note = _limit_note(ik_model, q[k])
-    return f"The tool target at {time} cannot be followed{note or ' from the previous pose'}."
+    return f"The tool target at t = {k * dt:.3f} s cannot be followed{note or ' from the previous pose'}."
 
 
 def _limit_note(ik_model: mujoco.MjModel, q: np.ndarray) -> str:

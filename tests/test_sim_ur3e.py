@@ -5,6 +5,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 import pytest
+from dm_control import mjcf
 
 from sloshtray.sim.ur3e_kinematics import (
     ACTUATOR_NAMES,
@@ -15,7 +16,9 @@ from sloshtray.sim.ur3e_kinematics import (
     dh_transform,
     forward_kinematics,
     robot_path,
+    scene_path,
 )
+from sloshtray.sim.ur3e_servo import servo_gains
 
 # Menagerie universal_robots_ur5e/ur5e.xml keyframe "home", as written there.
 MENAGERIE_HOME = np.array([-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.0])
@@ -74,3 +77,52 @@ def test_names_limits_and_keyframe(model: mujoco.MjModel) -> None:
     assert model.body_mass.sum() == pytest.approx(
         2.0 + 1.98 + 3.4445 + 1.437 + 0.871 + 0.805 + 0.261
     )
+
+
+def test_servos_are_critically_damped_with_a_payload(model: mujoco.MjModel) -> None:
+    """The tuning rule of the MJCF: kp = I w^2, kv = 2 I w with I the largest reflected inertia.
+
+    Checked on random joint vectors with 1 kg 0.12 m below the flange: every joint loop has a damping
+    ratio kv / (2 sqrt(kp M_ii)) of at least 1 (no overshoot) and a bandwidth sqrt(kp / M_ii) of at
+    least 2π·11 Hz.
+    """
+    spec = mujoco.MjSpec.from_file(str(robot_path()))
+    spec.body("wrist_3_link").add_body(
+        name="payload", pos=[0, 0, 0.12], mass=1.0, inertia=[1e-4] * 3
+    )
+    loaded = spec.compile()
+    data = mujoco.MjData(loaded)
+    kp, kv = servo_gains(loaded, np.arange(6))
+    np.testing.assert_array_equal(kp, -loaded.actuator_biasprm[:, 1])
+    inertia = np.zeros((6, 6))
+    rng = np.random.default_rng(7)
+    for _ in range(500):
+        data.qpos[:] = rng.uniform(-np.pi, np.pi, 6)
+        mujoco.mj_forward(loaded, data)
+        mujoco.mj_fullM(loaded, data, inertia)
+        reflected = np.diag(inertia)
+        assert np.all(kv / (2 * np.sqrt(kp * reflected)) >= 0.99)
+        assert np.all(np.sqrt(kp / reflected) >= 2 * np.pi * 11)
+
+
+def test_scene_and_dm_control_attachment() -> None:
+    arena = mjcf.from_path(str(scene_path()))
+    part = mjcf.RootElement(model="part")
+    part.worldbody.add("body", name="tip", pos=[0, 0, 0.12]).add(
+        "geom", type="sphere", size=[0.01], mass=0.1, contype=0, conaffinity=0
+    )
+    arena.find("site", ATTACHMENT_SITE).attach(part)
+    physics = mjcf.Physics.from_mjcf_model(arena)
+    joints = physics.bind([arena.find("joint", name) for name in JOINT_NAMES])
+    joints.qpos = np.zeros(6)
+    physics.forward()
+    expected = forward_kinematics(np.zeros(6)) @ np.array([0.0, 0.0, 0.12, 1.0])
+    np.testing.assert_allclose(physics.named.data.xpos["part/tip"], expected[:3], atol=1e-12)
+    # The robot stands on the table top (z = 0) and touches nothing at home.
+    assert (
+        physics.named.model.geom_pos["tabletop"][2] + physics.named.model.geom_size["tabletop"][2]
+        == 0.0
+    )
+    physics.data.qpos[:6] = physics.model.key_qpos[0][:6]
+    physics.forward()
+    assert physics.data.ncon == 0
