@@ -14,7 +14,7 @@ from collections.abc import Sequence
 
 from sloshtray.identification.errors import InputError
 
-COMMAND_MODULES: tuple[str, ...] = ()
+COMMAND_MODULES: tuple[str, ...] = ("sloshtray.identification.identify_command",)
 
 
 def build_parser() -> argparse.ArgumentParser:
