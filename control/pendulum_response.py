@@ -8,6 +8,8 @@ free-surface centre), ẍ_O = ẍ_P − L_P φ̈, which removes the reference po
 The container motion is prescribed (it is kinematic, as the robot imposes it), so every pendulum is an
 independent second-order system driven by u_i = (ẍ_O − D_i φ̈ − g φ)/l_i. The sampled inputs are held
 first-order (linear between samples) and each step is integrated exactly with a matrix exponential.
+When the rates of the inputs are given too, a cubic Hermite hold is used instead (error O(h⁴) rather
+than O(h²); the planner uses it so that a rest-to-rest residual of 1e-9 rad is resolved at 1 kHz).
 This is independent of the planner's algebra: it only needs the pendulum parameters and the motion.
 """
 
@@ -23,52 +25,76 @@ from sloshtray.identification.pendulum_model import PendulumModel
 
 _UNIFORM_TOLERANCE = 1e-9  # relative spread of the time steps below which the sampling is uniform
 
+Gammas = list[tuple[np.ndarray, np.ndarray]]
 
-def _hold_step(omega: float, zeta: float, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Φ, Γ_a, Γ_b of x_{k+1} = Φ x_k + Γ_a u_k + Γ_b u_{k+1} for x = [φ_i, φ̇_i], u linear over h."""
-    block = np.zeros((4, 4))
+
+def _hold_step(omega: float, zeta: float, h: float, hermite: bool) -> tuple[np.ndarray, Gammas]:
+    """Φ and, per input channel, (Γ_a, Γ_b) of x_{k+1} = Φ x_k + Σ_c (Γ_a v_c,k + Γ_b v_c,k+1).
+
+    x = [φ_i, φ̇_i]. Channels: [u] for the first-order hold (u linear over the step); [u, u̇] for the
+    cubic Hermite hold. The step is integrated exactly: for the augmented state [x, u, u', u'', u''']
+    with u''' constant, E = expm(M h) gives x(h) = Φ x + E_1 u + E_2 u' + E_3 u'' + E_4 u''' (at the
+    step's start), and the hold fixes u', u'', u''' from the samples.
+    """
+    block = np.zeros((6, 6))
     block[:2, :2] = [[0.0, 1.0], [-(omega**2), -2.0 * zeta * omega]]
     block[1, 2] = 1.0  # u drives φ̈_i
-    block[2, 3] = 1.0  # u grows at the constant rate u̇ = (u_{k+1} − u_k)/h over the step
+    block[2, 3] = block[3, 4] = block[4, 5] = 1.0  # the input's Taylor chain
     step = expm(block * h)
-    phi, g_u, g_du = step[:2, :2], step[:2, 2], step[:2, 3] / h
-    return phi, g_u - g_du, g_du
+    phi, e1, e2, e3, e4 = step[:2, :2], step[:2, 2], step[:2, 3], step[:2, 4], step[:2, 5]
+    if not hermite:  # u' = (u_{k+1} − u_k)/h, u'' = u''' = 0
+        return phi, [(e1 - e2 / h, e2 / h)]
+    # u'' = 6(u_{k+1} − u_k)/h² − (4u̇_k + 2u̇_{k+1})/h, u''' = 12(u_k − u_{k+1})/h³ + 6(u̇_k + u̇_{k+1})/h²
+    value = (e1 - 6 * e3 / h**2 + 12 * e4 / h**3, 6 * e3 / h**2 - 12 * e4 / h**3)
+    rate = (e2 - 4 * e3 / h + 6 * e4 / h**2, -2 * e3 / h + 6 * e4 / h**2)
+    return phi, [value, rate]
 
 
 def _uniform_response(
-    u: np.ndarray, x0: np.ndarray, omega: float, zeta: float, h: float
+    inputs: list[np.ndarray], x0: np.ndarray, omega: float, zeta: float, h: float
 ) -> np.ndarray:
-    """States (T, 2) of one pendulum on a uniform grid, as two IIR filters (exact recurrences)."""
-    phi, g_a, g_b = _hold_step(omega, zeta, h)
-    # With ξ_k = x_k − Γ_b u_k: ξ_{k+1} = Φ ξ_k + (Φ Γ_b + Γ_a) u_k, x_k = ξ_k + Γ_b u_k.
-    g_in = phi @ g_b + g_a
+    """States (T, 2) of one pendulum on a uniform grid, as IIR filters (exact recurrences)."""
+    phi, gammas = _hold_step(omega, zeta, h, hermite=len(inputs) == 2)
+    # With ξ_k = x_k − Σ Γ_b v_k: ξ_{k+1} = Φ ξ_k + Σ (Φ Γ_b + Γ_a) v_k, x_k = ξ_k + Σ Γ_b v_k.
     trace, det = np.trace(phi), np.linalg.det(phi)
     denominator = np.array([1.0, -trace, det])
     adjugate = np.array([[phi[1, 1], -phi[0, 1]], [-phi[1, 0], phi[0, 0]]])
-    # c (zI − Φ)^{-1} g = (z c g − c adj(Φ) g) / (z² − tr Φ z + det Φ), as a causal filter in 1/z.
-    xi0 = x0 - g_b * u[0]
-    impulse = np.zeros_like(u)
+    states = sum(np.outer(v, g_b) for v, (_, g_b) in zip(inputs, gammas, strict=True))
+    xi0 = x0 - states[0]
+    impulse = np.zeros(inputs[0].size)
     impulse[0] = 1.0
-    states = np.empty((u.size, 2))
     for row in range(2):
         c = np.eye(2)[row]
-        forced = lfilter([0.0, c @ g_in, -(c @ adjugate @ g_in)], denominator, u)
-        y0, y1 = c @ xi0, c @ phi @ xi0  # free response from ξ_0 obeys the same recurrence
-        free = lfilter([y0, y1 - trace * y0], denominator, impulse)
-        states[:, row] = forced + free + g_b[row] * u
+        # c (zI − Φ)^{-1} g = (z c g − c adj(Φ) g) / (z² − tr Φ z + det Φ), causal in 1/z.
+        for v, (g_a, g_b) in zip(inputs, gammas, strict=True):
+            g_in = phi @ g_b + g_a
+            states[:, row] += lfilter([0.0, c @ g_in, -(c @ adjugate @ g_in)], denominator, v)
+        y0, y1 = c @ xi0, c @ phi @ xi0  # the free response from ξ_0 obeys the same recurrence
+        states[:, row] += lfilter([y0, y1 - trace * y0], denominator, impulse)
     return states
 
 
 def _stepwise_response(
-    u: np.ndarray, x0: np.ndarray, omega: float, zeta: float, steps: np.ndarray
+    inputs: list[np.ndarray], x0: np.ndarray, omega: float, zeta: float, steps: np.ndarray
 ) -> np.ndarray:
     """States (T, 2) of one pendulum on a non-uniform grid, one matrix exponential per step."""
-    states = np.empty((u.size, 2))
+    states = np.empty((inputs[0].size, 2))
     states[0] = x0
     for k, h in enumerate(steps):
-        phi, g_a, g_b = _hold_step(omega, zeta, float(h))
-        states[k + 1] = phi @ states[k] + g_a * u[k] + g_b * u[k + 1]
+        phi, gammas = _hold_step(omega, zeta, float(h), hermite=len(inputs) == 2)
+        states[k + 1] = phi @ states[k]
+        for v, (g_a, g_b) in zip(inputs, gammas, strict=True):
+            states[k + 1] += g_a * v[k] + g_b * v[k + 1]
     return states
+
+
+def _samples(name: str, value: npt.ArrayLike, shape: tuple[int, ...]) -> np.ndarray:
+    array = np.asarray(value, dtype=float)
+    if array.shape != shape:
+        raise InputError(
+            f"The input '{name}' has shape {array.shape}; the time vector has {shape}."
+        )
+    return array
 
 
 def pendulum_response(
@@ -79,35 +105,51 @@ def pendulum_response(
     pitch_acceleration: npt.ArrayLike,
     damping_ratios: npt.ArrayLike | None = None,
     initial: npt.ArrayLike | None = None,
+    *,
+    input_rates: tuple[npt.ArrayLike, npt.ArrayLike, npt.ArrayLike] | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Angles φ_i [rad] and rates φ̇_i [rad/s], both (T, N), of the model's pendulums under (8c).
 
     ``t`` (T,) [s] strictly increasing; ``origin_acceleration`` ẍ_O [m/s^2], ``pitch`` φ [rad] and
     ``pitch_acceleration`` φ̈ [rad/s^2] are (T,) samples of the prescribed container motion along the
     container's x axis. ``damping_ratios`` ζ_i (N,) default zero; ``initial`` (N, 2) rows [φ_i, φ̇_i]
-    at t[0], default rest. Inputs are held first-order between samples and integrated exactly.
+    at t[0], default rest. Inputs are held first-order between samples and integrated exactly;
+    ``input_rates`` = (origin jerk [m/s^3], pitch rate [rad/s], pitch jerk [rad/s^3]) switches to
+    the cubic Hermite hold.
     """
     t = np.asarray(t, dtype=float)
-    signals = [np.asarray(s, dtype=float) for s in (origin_acceleration, pitch, pitch_acceleration)]
     if t.ndim != 1 or t.size < 2:
-        raise InputError(f"The time vector must be one-dimensional with two samples or more, not {t.shape}.")
-    for name, s in zip(("origin_acceleration", "pitch", "pitch_acceleration"), signals, strict=True):
-        if s.shape != t.shape:
-            raise InputError(f"The input '{name}' has shape {s.shape}; the time vector has {t.shape}.")
+        raise InputError(
+            f"The time vector must be one-dimensional with two samples or more, not {t.shape}."
+        )
     steps = np.diff(t)
-    if np.any(steps <= 0) or not np.all(np.isfinite(t)):
+    if not np.all(np.isfinite(t)) or np.any(steps <= 0):
         raise InputError("The time vector must be finite and strictly increasing.")
+    names = ("origin_acceleration", "pitch", "pitch_acceleration")
+    signals = [
+        _samples(k, v, t.shape)
+        for k, v in zip(names, (origin_acceleration, pitch, pitch_acceleration), strict=True)
+    ]
+    rates_in = None
+    if input_rates is not None:
+        rate_names = ("origin_jerk", "pitch_rate", "pitch_jerk")
+        rates_in = [_samples(k, v, t.shape) for k, v in zip(rate_names, input_rates, strict=True)]
     n = model.n_pendulums
     zeta = np.zeros(n) if damping_ratios is None else np.asarray(damping_ratios, float).reshape(n)
     x0 = np.zeros((n, 2)) if initial is None else np.asarray(initial, float).reshape(n, 2)
-    acc, phi, phidd = signals
     uniform = np.ptp(steps) <= _UNIFORM_TOLERANCE * steps.mean()
     angles, rates = np.empty((t.size, n)), np.empty((t.size, n))
     for i, (p, omega) in enumerate(zip(model.pendulums, model.natural_frequencies, strict=True)):
-        u = (acc - p.mass_depth * phidd - model.g * phi) / p.l
+
+        def drive(acc: np.ndarray, phi: np.ndarray, phidd: np.ndarray, p=p) -> np.ndarray:
+            return (acc - p.mass_depth * phidd - model.g * phi) / p.l
+
+        inputs = [drive(*signals)] + ([] if rates_in is None else [drive(*rates_in)])
         if uniform:
-            states = _uniform_response(u, x0[i], float(omega), float(zeta[i]), float(steps.mean()))
+            states = _uniform_response(
+                inputs, x0[i], float(omega), float(zeta[i]), float(steps.mean())
+            )
         else:
-            states = _stepwise_response(u, x0[i], float(omega), float(zeta[i]), steps)
+            states = _stepwise_response(inputs, x0[i], float(omega), float(zeta[i]), steps)
         angles[:, i], rates[:, i] = states[:, 0], states[:, 1]
     return angles, rates

@@ -1,0 +1,245 @@
+"""Plan a rest-to-rest move of the container by any method, and measure its slosh by the linear check.
+
+``plan_maneuver`` returns a :class:`Plan`: the :class:`Trajectory`, the tray length and a summary
+computed by the linear check (:func:`pendulum_response`) on the FULL model, all N pendulums, whatever
+the number N' of modes the controller knows. ``fastest_duration`` bisects on the duration.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from sloshtray.identification.errors import InputError
+from sloshtray.identification.pendulum_model import PendulumModel
+
+from .maneuvers import Design, design, motion
+from .pendulum_response import pendulum_response
+from .trajectory import Trajectory
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A planned move: trajectory, tray length L_T [m] (None without a tuned/untuned tray), summary."""
+
+    trajectory: Trajectory
+    tray_length: float | None
+    summary: dict[str, Any]
+    design: Design
+
+
+def first_mode_period(model: PendulumModel) -> float:
+    """2π/ω_1 [s] of the model's first pendulum."""
+    return float(2 * math.pi / model.natural_frequencies[0])
+
+
+def _positive(name: str, value: float, unit: str) -> float:
+    if not isinstance(value, int | float) or not math.isfinite(value) or value <= 0:
+        raise InputError(f"The {name} must be a positive number, not {value!r} {unit}.")
+    return float(value)
+
+
+def _unit_direction(direction: npt.ArrayLike) -> np.ndarray:
+    d = np.asarray(direction, dtype=float).reshape(-1)
+    if d.size != 2 or not np.all(np.isfinite(d)) or np.linalg.norm(d) == 0:
+        raise InputError(
+            f"The direction must be a non-zero horizontal 2-vector, not {direction!r}."
+        )
+    return d / np.linalg.norm(d)
+
+
+def slosh_summary(model: PendulumModel, trajectory: Trajectory) -> dict[str, Any]:
+    """Peak (during the move) and residual (three first-mode periods after it) of every pendulum.
+
+    Amplitude √(φ_i² + (φ̇_i/ω_i)²) [rad]; wall elevation Δη [mm] where the model has an output.
+    """
+    t, duration = trajectory.t, trajectory.duration
+    during = t <= duration
+    after = (t >= duration) & (t <= duration + 3 * first_mode_period(model))
+    amplitude = np.hypot(trajectory.angles, trajectory.angle_rates / model.natural_frequencies)
+    summary: dict[str, Any] = {
+        "residual_rad": amplitude[after].max(axis=0).tolist() if after.any() else None,
+        "peak_rad": amplitude[during].max(axis=0).tolist(),
+        "residual_elevation_mm": None,
+        "peak_elevation_mm": None,
+    }
+    if model.elevation is not None:
+        eta = np.abs(
+            model.elevation.evaluate(
+                trajectory.angles, trajectory.phi, trajectory.origin_acceleration_linear, model.g
+            )
+        ).max(axis=1)
+        summary["peak_elevation_mm"] = float(eta[during].max() * 1e3)
+        if after.any():
+            summary["residual_elevation_mm"] = float(eta[after].max() * 1e3)
+    return summary
+
+
+def _plan_from_design(
+    model: PendulumModel,
+    plan_design: Design,
+    distance: float,
+    duration: float,
+    direction: np.ndarray,
+    sample_rate: float,
+    hold: float,
+) -> Plan:
+    # The grid step is adjusted (by < 1/(2 duration sample_rate), relative) so that the end of the
+    # move is a sample: the jerk jumps there, and the linear check is split at it.
+    step = duration / max(1, round(duration * sample_rate))
+    end = round(duration / step)
+    t = np.arange(end + round(hold / step) + 1) * step
+    move = motion(model, plan_design, t, distance, duration)
+    pivot_height = plan_design.pivot_height
+    origin_acceleration = move.pivot[2] - pivot_height * move.pitch[2]
+    origin_jerk = move.pivot[3] - pivot_height * move.pitch[3]
+    angles, rates = pendulum_response(
+        model,
+        t[: end + 1],
+        origin_acceleration[: end + 1],
+        move.pitch[0, : end + 1],
+        move.pitch[2, : end + 1],
+        input_rates=(origin_jerk[: end + 1], move.pitch[1, : end + 1], move.pitch[3, : end + 1]),
+    )
+    if t.size > end + 1:  # at rest after the move: the free oscillation from the end state
+        rest = np.zeros(t.size - end)
+        after = pendulum_response(
+            model, t[end:], rest, rest, rest, initial=np.column_stack([angles[-1], rates[-1]])
+        )
+        angles = np.vstack([angles, after[0][1:]])
+        rates = np.vstack([rates, after[1][1:]])
+    trajectory = Trajectory(
+        t=t,
+        x_P=move.pivot[0],
+        xd_P=move.pivot[1],
+        xdd_P=move.pivot[2],
+        xddd_P=move.pivot[3],
+        phi=move.pitch[0],
+        phid=move.pitch[1],
+        phidd=move.pitch[2],
+        phiddd=move.pitch[3],
+        angles=angles,
+        angle_rates=rates,
+        pivot_height=pivot_height,
+        direction=direction,
+        duration=duration,
+        hold=hold,
+        method=plan_design.method,
+    )
+    acceleration = np.linalg.norm(trajectory.container_origin_acceleration(), axis=1)
+    summary: dict[str, Any] = {
+        "method": plan_design.method,
+        "tray_length": plan_design.tray_length,
+        "duration": duration,
+        "distance": distance,
+        "max_pitch": float(np.abs(trajectory.phi).max()),
+        "max_acceleration": float(acceleration.max()),
+        **slosh_summary(model, trajectory),
+        "control_modes": (plan_design.zero_derivatives - 2) // 2,
+        "pivot_height": pivot_height,
+    }
+    if plan_design.tuning is not None:
+        summary["tray_length_roots"] = list(plan_design.tuning.roots)
+        summary["hautus_residual"] = plan_design.tuning.hautus_residual
+        summary["hautus_margin"] = plan_design.tuning.hautus_margin
+    if plan_design.flat is not None:
+        summary["flat_output_coefficients"] = plan_design.flat.position_coefficients.tolist()
+    return Plan(trajectory, plan_design.tray_length, summary, plan_design)
+
+
+def plan_maneuver(
+    model: PendulumModel,
+    *,
+    method: str = "tray",
+    distance: float = 0.45,
+    duration: float = 1.6,
+    tray_mass: float = 0.3,
+    pivot_height: float = 0.234,
+    control_modes: int = 2,
+    direction: npt.ArrayLike = (1.0, 0.0),
+    sample_rate: float = 1000.0,
+    hold: float | None = None,
+) -> Plan:
+    """Plan a rest-to-rest move of ``distance`` [m] in ``duration`` [s] by ``method`` (see maneuvers).
+
+    ``tray_mass`` m_T [kg] and ``pivot_height`` L_P [m] define the virtual tray; ``control_modes`` N'
+    is the number of pendulums the controller knows (and sets the polynomial order 4N' + 5 for every
+    method); ``hold`` [s] of rest appended after the move, default three first-mode periods.
+    """
+    _positive("distance", distance, "m")
+    _positive("duration", duration, "s")
+    _positive("sample rate", sample_rate, "Hz")
+    hold = 3 * first_mode_period(model) if hold is None else hold
+    if not math.isfinite(hold) or hold < 0:
+        raise InputError(f"The hold time must be zero or positive, not {hold!r} s.")
+    plan_design = design(model, method, tray_mass, pivot_height, control_modes)
+    return _plan_from_design(
+        model, plan_design, distance, duration, _unit_direction(direction), sample_rate, hold
+    )
+
+
+def fastest_duration(
+    model: PendulumModel,
+    distance: float,
+    *,
+    method: str = "tray",
+    max_pitch: float | None = None,
+    max_acceleration: float | None = None,
+    feasible: Callable[[Plan], bool] | None = None,
+    tolerance: float = 1e-3,
+    tray_mass: float = 0.3,
+    pivot_height: float = 0.234,
+    control_modes: int = 2,
+    direction: npt.ArrayLike = (1.0, 0.0),
+    sample_rate: float = 1000.0,
+) -> float:
+    """The shortest duration [s] (within ``tolerance``) whose plan respects the limits, by bisection.
+
+    Limits: peak pitch |φ| ≤ ``max_pitch`` [rad], peak container-origin acceleration ≤
+    ``max_acceleration`` [m/s^2], and ``feasible(plan)`` (e.g. the robot's joint limits).
+    """
+    if max_pitch is None and max_acceleration is None and feasible is None:
+        raise InputError(
+            "The fastest duration needs a limit: max_pitch, max_acceleration or feasible."
+        )
+    _positive("distance", distance, "m")
+    _positive("tolerance", tolerance, "s")
+    for name, value in (("max_pitch", max_pitch), ("max_acceleration", max_acceleration)):
+        if value is not None:
+            _positive(name, value, "rad" if name == "max_pitch" else "m/s^2")
+    plan_design = design(model, method, tray_mass, pivot_height, control_modes)
+    unit = _unit_direction(direction)
+
+    def ok(duration: float) -> bool:
+        try:
+            plan = _plan_from_design(model, plan_design, distance, duration, unit, sample_rate, 0.0)
+        except InputError:  # e.g. shorter than the ZV/ZVD shaper
+            return False
+        s = plan.summary
+        return (
+            (max_pitch is None or s["max_pitch"] <= max_pitch)
+            and (max_acceleration is None or s["max_acceleration"] <= max_acceleration)
+            and (feasible is None or bool(feasible(plan)))
+        )
+
+    high = 1.0
+    while not ok(high):
+        high *= 2
+        if high > 1e3:
+            raise InputError(
+                f"No duration up to 1000 s meets the limits for a {distance:g} m move."
+            )
+    low = high / 2
+    while ok(low):
+        high, low = low, low / 2
+        if low < tolerance:
+            return high
+    while high - low > tolerance:
+        middle = 0.5 * (low + high)
+        low, high = (low, middle) if ok(middle) else (middle, high)
+    return high

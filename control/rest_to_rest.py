@@ -1,0 +1,59 @@
+"""The rest-to-rest polynomial (29) of the flat output and its time-shifted sums (input shaping).
+
+s(τ), τ = t / T, rises from 0 to 1 with derivatives 1..r zero at both ends; it is the regularised
+incomplete beta function I_τ(r+1, r+1), a polynomial of order 2r + 1 (r = 2N' + 2 gives order 4N'+5).
+"""
+
+from __future__ import annotations
+
+from math import comb, factorial
+
+import numpy as np
+import numpy.typing as npt
+from numpy.polynomial import polynomial as P
+
+
+def transition_coefficients(zero_derivatives: int) -> np.ndarray:
+    """Power-series coefficients of s(τ) = (2r+1)!/(r!)² ∫_0^τ (σ(1 − σ))^r dσ, r = zero_derivatives."""
+    r = zero_derivatives
+    coefficients = np.zeros(2 * r + 2)
+    for j in range(r + 1):
+        coefficients[r + j + 1] = comb(r, j) * (-1) ** j / (r + j + 1)
+    return coefficients * factorial(2 * r + 1) / factorial(r) ** 2
+
+
+def transition(t: npt.ArrayLike, duration: float, zero_derivatives: int, orders: int) -> np.ndarray:
+    """s and its time derivatives d^k s/dt^k, k = 0..orders−1, at t [s]: (orders, T) [1/s^k].
+
+    Before t = 0 the value is 0, after t = duration it is 1; derivatives vanish outside the move.
+    The derivatives above r jump at the ends: at t = 0 and t = duration they take their values inside
+    the move (the one-sided limits), the ones up to r are exactly zero there.
+    """
+    t = np.asarray(t, dtype=float)
+    tau = t / duration
+    interior = (tau > 0) & (tau < 1)
+    closed = (tau >= 0) & (tau <= 1)
+    coefficients = transition_coefficients(zero_derivatives)
+    out = np.zeros((orders, t.size))
+    for k in range(orders):
+        inside = closed if k > zero_derivatives else interior
+        out[k, inside] = P.polyval(tau[inside], coefficients) / duration**k
+        coefficients = P.polyder(coefficients)
+    out[0, tau >= 1] = 1.0
+    return out
+
+
+def shaped_transition(
+    t: npt.ArrayLike,
+    duration: float,
+    zero_derivatives: int,
+    orders: int,
+    amplitudes: npt.ArrayLike = (1.0,),
+    delays: npt.ArrayLike = (0.0,),
+) -> np.ndarray:
+    """Σ_k A_k s(t − t_k): the transition convolved with an impulse sequence (ZV, ZVD), (orders, T)."""
+    t = np.asarray(t, dtype=float)
+    return sum(
+        a * transition(t - d, duration, zero_derivatives, orders)
+        for a, d in zip(np.asarray(amplitudes, float), np.asarray(delays, float), strict=True)
+    )

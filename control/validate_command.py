@@ -1,0 +1,126 @@
+"""``sloshtray validate MODEL``: the pendulum model against the FE model on the planned maneuver.
+
+MODEL is a container (identified first, cached) or a pendulum-model JSON whose ``container.source``
+names the container, since the FE model is needed. The maneuver is planned as ``sloshtray plan`` does
+(default: the paper's 0.45 m in 1.6 s on the virtual tray), then both models are driven by it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+from sloshtray.identification.container import load_container
+from sloshtray.identification.errors import InputError
+from sloshtray.identification.fe_model import MODEL_KINDS, build_fe_model
+from sloshtray.identification.fe_transient import DEFAULT_ALPHA, DEFAULT_STEPS_PER_PERIOD
+from sloshtray.identification.files import atomic_output
+from sloshtray.identification.model_source import is_model_file, load_model
+
+from .maneuvers import METHODS
+from .planner import plan_maneuver
+from .validation import validate_plan
+from .validation_plot import plot_snapshots, plot_validation
+
+NAME = "validate"
+HELP = (
+    "Check the pendulum model against an FE transient of the planned maneuver (paper Figs. 9-10)."
+)
+
+_REPORTED = (
+    ("force_nrmse", "force NRMSE", ""),
+    ("torque_nrmse", "torque NRMSE (dynamic)", ""),
+    ("peak_elevation_mm", "FE peak elevation", "mm"),
+    ("residual_elevation_mm", "FE residual elevation", "mm"),
+    ("pendulum_peak_elevation_mm", "pendulum peak elevation", "mm"),
+    ("pendulum_residual_elevation_mm", "pendulum residual elevation", "mm"),
+)
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """MODEL, the plan options of ``sloshtray plan``, the FE settings and the outputs."""
+    parser.add_argument("model", metavar="MODEL", help="container preset/file or model JSON")
+    parser.add_argument("--method", choices=METHODS, default="tray")
+    parser.add_argument("--distance", type=float, default=0.45, help="[m]")
+    parser.add_argument("--duration", type=float, default=1.6, help="[s]")
+    parser.add_argument("--tray-mass", type=float, default=0.3, help="virtual tray mass m_T [kg]")
+    parser.add_argument("--pivot-height", type=float, default=0.234, help="L_P [m]")
+    parser.add_argument("--control-modes", type=int, default=2, help="N', pendulums the plan knows")
+    parser.add_argument("--fe", choices=MODEL_KINDS, default="axisymmetric", help="FE model kind")
+    parser.add_argument("--mesh-size", type=float, default=None, help="FE mesh size [m]")
+    parser.add_argument("--alpha", type=float, default=DEFAULT_ALPHA, help="HHT-α in [-1/3, 0]")
+    parser.add_argument(
+        "--steps-per-period",
+        type=int,
+        default=DEFAULT_STEPS_PER_PERIOD,
+        help="time steps per period of the highest mode of interest",
+    )
+    parser.add_argument("--json", metavar="FILE", help="write the metrics as one flat JSON record")
+    parser.add_argument("--plot", metavar="FILE", help="force, torque and elevation (Fig. 9)")
+    parser.add_argument("--snapshots", metavar="FILE", help="surface elevation snapshots (Fig. 10)")
+
+
+def container_spec(spec: str, model_container: dict[str, Any]) -> str:
+    """The container behind MODEL: MODEL itself, or the model JSON's ``container.source``."""
+    if not is_model_file(spec):
+        return spec
+    source = model_container.get("source")
+    if not isinstance(source, str) or not source:
+        raise InputError(
+            f"The model JSON {spec!r} has no field 'container.source', which validate needs to build "
+            "the FE model."
+        )
+    return source
+
+
+def run(args: argparse.Namespace) -> int:
+    """Plan, run both models, print the figures of merit and write the requested files."""
+    model = load_model(args.model)
+    container = load_container(container_spec(args.model, model.container))
+    recorded = model.container.get("content_hash")
+    if recorded is not None and recorded != container.content_hash:
+        print(
+            f"sloshtray validate: warning: container {container.name!r} changed since the model was "
+            "identified (content hash differs).",
+            file=sys.stderr,
+        )
+    plan = plan_maneuver(
+        model,
+        method=args.method,
+        distance=args.distance,
+        duration=args.duration,
+        tray_mass=args.tray_mass,
+        pivot_height=args.pivot_height,
+        control_modes=args.control_modes,
+    )
+    fe_model = build_fe_model(container, args.fe, mesh_size=args.mesh_size)
+    result = validate_plan(
+        model, fe_model, plan, alpha=args.alpha, steps_per_period=args.steps_per_period
+    )
+    record = {
+        "model": args.model,
+        "container": container.name,
+        "method": args.method,
+        "distance": args.distance,
+        "duration": args.duration,
+        "tray_mass": args.tray_mass,
+        "pivot_height": args.pivot_height,
+        "control_modes": args.control_modes,
+        **{k: float(v) if isinstance(v, float) else v for k, v in result.metrics.items()},
+    }
+    for key, label, unit in _REPORTED:
+        value = record[key]
+        text = "n/a (the model has no elevation output)" if value is None else f"{value:.4g} {unit}"
+        print(f"{label:<30} {text}")
+    title = f"{container.name}: {args.method}, {args.distance:g} m in {args.duration:g} s"
+    if args.json:
+        with atomic_output(args.json) as handle:
+            json.dump(record, handle, indent=2)
+            handle.write("\n")
+    if args.plot:
+        plot_validation(args.plot, result.fe, result.pendulum, plan.trajectory.duration, title)
+    if args.snapshots:
+        plot_snapshots(args.snapshots, result.fe, title)
+    return 0
