@@ -44,8 +44,10 @@
       force = kp (ctrl - q) - kv qdot. Armature 0.1 kg m^2 on every joint as in [MEN] (reflected rotor
       inertia; not identified for the UR3e). The gains are tuned, not identified: each joint is a
       critically damped second-order loop, kp = I w^2, kv = 2 I w, with w = 2 pi 12 Hz and I the joint's
-      reflected inertia (armature + the largest diagonal of the joint-space inertia matrix over the
-      workspace, with a 1 kg payload 0.12 m below the flange). Velocity feed-forward: send
+      largest reflected inertia: the largest diagonal entry of the joint-space inertia matrix (armature
+      included) over 20000 seeded random joint vectors, with a 1 kg payload 0.12 m below the flange.
+      Where the inertia is smaller the loop is faster and overdamped (no overshoot).
+      Velocity feed-forward: send
       ctrl = q_ref + (kv / kp) qdot_ref, which gives force = kp (q_ref - q) + kv (qdot_ref - qdot).
 
     Contacts
@@ -156,14 +158,20 @@
   </worldbody>
 
   <actuator>
-    <!-- kp = I w^2, kv = 2 I w, w = 2 pi 12 Hz, I = armature + max diag M(q) with 1 kg 0.12 m below the
-         flange over 20000 seeded random joint vectors: I = 1.60, 1.52, 0.583, 0.232, 0.215, 0.101 kg m^2. -->
-    <general name="shoulder_pan" class="size2" joint="shoulder_pan_joint" gainprm="9100" biasprm="0 -9100 -241"/>
-    <general name="shoulder_lift" class="size2" joint="shoulder_lift_joint" gainprm="8660" biasprm="0 -8660 -230"/>
-    <general name="elbow" class="size1" joint="elbow_joint" gainprm="3310" biasprm="0 -3310 -88"/>
-    <general name="wrist_1" class="size0" joint="wrist_1_joint" gainprm="1320" biasprm="0 -1320 -35"/>
-    <general name="wrist_2" class="size0" joint="wrist_2_joint" gainprm="1220" biasprm="0 -1220 -32.4"/>
-    <general name="wrist_3" class="size0" joint="wrist_3_joint" gainprm="575" biasprm="0 -575 -15.3"/>
+    <!-- kp = I w^2, kv = 2 I w, w = 2 pi 12 Hz, I = max diag M(q) (armature included) with 1 kg 0.12 m
+         below the flange: I = 1.60, 1.52, 0.583, 0.232, 0.215, 0.101 kg m^2. -->
+    <general name="shoulder_pan" class="size2" joint="shoulder_pan_joint"
+        gainprm="9100" biasprm="0 -9100 -241"/>
+    <general name="shoulder_lift" class="size2" joint="shoulder_lift_joint"
+        gainprm="8660" biasprm="0 -8660 -230"/>
+    <general name="elbow" class="size1" joint="elbow_joint"
+        gainprm="3310" biasprm="0 -3310 -88"/>
+    <general name="wrist_1" class="size0" joint="wrist_1_joint"
+        gainprm="1320" biasprm="0 -1320 -35"/>
+    <general name="wrist_2" class="size0" joint="wrist_2_joint"
+        gainprm="1220" biasprm="0 -1220 -32.4"/>
+    <general name="wrist_3" class="size0" joint="wrist_3_joint"
+        gainprm="575" biasprm="0 -575 -15.3"/>
   </actuator>
 
   <keyframe>
