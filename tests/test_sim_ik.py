@@ -87,6 +87,27 @@ def test_ik_tracks_the_default_line(
     )
 
 
+def test_ik_tracks_a_pitching_container(ik_model: mujoco.MjModel) -> None:
+    """Position and pitch together (the tray planner's output): the container tilts about its y axis,
+    the pitch axis stays horizontal, and DH says the tool follows."""
+    placement = default_placement()
+    s = np.linspace(0.0, 1.0, round(1.6 * RATE_HZ) + 1)
+    pitch = 0.3 * np.sin(np.pi * s) ** 2
+    positions, rotations = placement.poses(
+        placement.distance * (10 * s**3 - 15 * s**4 + 6 * s**5), pitch
+    )
+    # Pitch about +y tilts the container axis towards +x (the motion direction) by the pitch angle.
+    np.testing.assert_allclose(rotations[:, :, 2] @ placement.direction, np.sin(pitch), atol=1e-15)
+    trajectory = track_tool_trajectory(ik_model, positions, rotations, DT, HOME)
+    tool_poses = np.array([forward_kinematics(q) @ TOOL for q in trajectory.q])
+    assert np.linalg.norm(tool_poses[:, :3, 3] - positions, axis=1).max() < 1e-6
+    assert (
+        max(rotation_angle(a[:3, :3], b) for a, b in zip(tool_poses, rotations, strict=True)) < 1e-5
+    )
+    np.testing.assert_allclose(tool_poses[:, 2, 1], 0.0, atol=1e-6)  # pitch axis horizontal
+    assert trajectory.peak_speed_ratio.max() < 1.0
+
+
 def test_ik_respects_the_speed_limits_per_sample(trajectory: JointTrajectory) -> None:
     steps = np.abs(np.diff(trajectory.q, axis=0)) / DT
     assert np.all(steps <= MAX_JOINT_SPEED * (1 + 1e-9))
