@@ -14,7 +14,10 @@ from collections.abc import Sequence
 
 from sloshtray.identification.errors import InputError
 
-COMMAND_MODULES: tuple[str, ...] = ("sloshtray.identification.identify_command",)
+COMMAND_MODULES: tuple[str, ...] = (
+    "sloshtray.identification.identify_command",
+    "sloshtray.sim.replay_command",
+)
 
 
 def build_parser() -> argparse.ArgumentParser:
