@@ -209,6 +209,8 @@ def track_tool_trajectory(
         )
     if not dt > 0.0:
         raise InputError(f"dt must be positive, got {dt!r} s.")
+    if iterations < 1:
+        raise InputError(f"iterations must be at least 1, got {iterations!r}.")
     max_speed = joint_speed_limits(ik_model)
     q = np.empty((count, ik_model.nq))
     achieved_positions = np.empty((count, 3))

@@ -10,6 +10,9 @@ from dm_control import mjcf
 from sloshtray.sim.ur3e_kinematics import (
     ACTUATOR_NAMES,
     ATTACHMENT_SITE,
+    DH_A,
+    DH_ALPHA,
+    DH_D,
     JOINT_NAMES,
     MAX_JOINT_SPEED,
     SPEED_LIMIT_NUMERIC,
@@ -22,6 +25,20 @@ from sloshtray.sim.ur3e_servo import servo_gains
 
 # Menagerie universal_robots_ur5e/ur5e.xml keyframe "home", as written there.
 MENAGERIE_HOME = np.array([-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.0])
+
+
+# [UR-DH] link centres of mass in DH frame i (UR3E.md), links 1..6.
+DH_CENTRES_OF_MASS = np.array(
+    [[0, -0.02, 0], [0.13, 0, 0.1157], [0.05, 0, 0.0238], [0, 0, 0.01], [0, 0, 0.01], [0, 0, -0.02]]
+)
+LINK_BODIES = (
+    "shoulder_link",
+    "upper_arm_link",
+    "forearm_link",
+    "wrist_1_link",
+    "wrist_2_link",
+    "wrist_3_link",
+)
 
 
 @pytest.fixture(scope="module")
@@ -45,6 +62,21 @@ def test_flange_site_is_dh_frame_6(model: mujoco.MjModel) -> None:
             np.abs(data.site_xmat[site].reshape(3, 3) - expected[:3, :3]).max(),
         )
     assert worst < 1e-9
+
+
+def test_centres_of_mass_are_the_published_ones(model: mujoco.MjModel) -> None:
+    """Each link's centre of mass, given by UR in DH frame i, lands where the DH chain puts it."""
+    data = mujoco.MjData(model)
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        q = rng.uniform(-np.pi, np.pi, 6)
+        data.qpos[:] = q
+        mujoco.mj_kinematics(model, data)
+        frame = np.eye(4)
+        for i, body in enumerate(LINK_BODIES):
+            frame = frame @ dh_transform(q[i], DH_D[i], DH_A[i], DH_ALPHA[i])
+            expected = frame @ np.append(DH_CENTRES_OF_MASS[i], 1.0)
+            np.testing.assert_allclose(data.body(body).xipos, expected[:3], atol=1e-12)
 
 
 def test_dh_zero_pose_is_the_published_straight_arm() -> None:
