@@ -126,10 +126,15 @@ def tune_tray_length(
             roots.append(float(root))
     roots = sorted(set(roots))
     if not roots:
+        hints = []
+        if pivot_height <= 3 * height:
+            hints.append(f"raise the pivot height above 3 h_liquid = {3 * height:.4g} m")
+        if tray_mass <= model.total_mass:
+            hints.append(f"raise the tray mass above m_liquid = {model.total_mass:.4g} kg")
         raise InputError(
-            f"No tray length L_T ≥ 0 makes the first mode uncontrollable for tray mass "
-            f"{tray_mass:g} kg and pivot height {pivot_height:g} m; raise the pivot height above "
-            f"3 h_liquid = {3 * height:g} m or the tray mass above m_liquid = {model.total_mass:g} kg."
+            f"No tray length 0 ≤ L_T ≤ {span:.4g} m makes the first mode uncontrollable for tray "
+            f"mass {tray_mass:g} kg and pivot height {pivot_height:g} m; "
+            f"{' or '.join(hints) or 'raise the tray mass'}."
         )
     system = tray_system(model, pivot_height, tray_mass, roots[0], control_modes)
     frequency, residual, margin = _hautus(system)

@@ -1,0 +1,222 @@
+"""The virtual-tray planner and its baselines on the reference cylinder of DESIGN.md (and the Martini glass).
+
+References: the closed-form cylinder model (Abramson), DESIGN.md's reference-planner figures, the linear
+check (an independent exact discretisation), and the paper's limits (Sect. 4.2: L_T → L_1 + l_1).
+"""
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+from scipy.special import j1, jnp_zeros
+
+from sloshtray.control.planner import fastest_duration, plan_maneuver
+from sloshtray.control.rest_to_rest import transition, transition_coefficients
+from sloshtray.control.tray_system import tray_system
+from sloshtray.control.tray_tuning import tune_tray_length
+from sloshtray.identification.analytic import cylinder_model
+from sloshtray.identification.errors import InputError
+
+R, H = 0.04, 0.05
+METHODS = ("tray", "tray-untuned", "upright", "zv", "zvd", "waiter")
+
+
+def impulsive_pitch_inertia(radius: float, depth: float, density: float = 998.2) -> float:
+    """High-frequency pitch inertia [kg m²] of the liquid in an upright cylinder, about the surface centre.
+
+    Potential flow with p = 0 on the free surface (ω → ∞): Ψ = x z + χ, χ = cos θ Σ a_n J1(k_n r)
+    sinh(k_n z)/(k_n cosh(k_n h)), a_n the Dini coefficients of −2r (J1'(k_n R) = 0); I = ρ ∮ Ψ ∂Ψ/∂n.
+    """
+    xi = jnp_zeros(1, 300)
+    k = xi / radius
+    a = -4 * radius / ((xi**2 - 1) * j1(xi))
+
+    def sinh_over_cosh(
+        z: float,
+    ) -> np.ndarray:  # sinh(k z)/cosh(k h), overflow-free for z in [−h, 0]
+        return (np.exp(k * (z - depth)) - np.exp(-k * (z + depth))) / (1 + np.exp(-2 * k * depth))
+
+    def wall(z: float) -> float:
+        return z * (radius * z + np.sum(a * j1(xi) * sinh_over_cosh(z) / k))
+
+    def bottom(r: float) -> float:
+        return r * r * (-depth * r - np.sum(a * j1(k * r) * np.tanh(k * depth) / k))
+
+    side = quad(wall, -depth, 0, limit=200)[0] * radius
+    return float(density * np.pi * (side + quad(bottom, 0, radius, limit=400)[0]))
+
+
+def reference_model(n: int = 3):
+    """The cylinder model with I_0 matching the liquid's exact impulsive pitch inertia (~1.9e-5 kg m²)."""
+    bare = cylinder_model(R, H, n)
+    frozen_inertia = impulsive_pitch_inertia(R, H) - bare.frozen.m * bare.frozen.L**2
+    return cylinder_model(R, H, n, frozen_inertia=frozen_inertia)
+
+
+@pytest.fixture(scope="module")
+def model():
+    return reference_model()
+
+
+@pytest.fixture(scope="module")
+def plans(model):
+    return {method: plan_maneuver(model, method=method) for method in METHODS}
+
+
+def _residual(plan) -> np.ndarray:
+    return np.asarray(plan.summary["residual_rad"])
+
+
+def test_frozen_inertia_choice_and_the_sensitivity_of_the_tray_length(model):
+    assert 1.5e-5 < model.frozen.I < 2.5e-5
+    lengths = [
+        tune_tray_length(cylinder_model(R, H, 3, frozen_inertia=i), 0.234, 0.3, 2).tray_length
+        for i in (0.0, 1e-4)
+    ]
+    # dL_T/dI_0 ≈ −11.7 m/(kg m²): the free choice of I_0 (0 or 1.9e-5) moves L_T by 0.22 mm here.
+    assert -13 < (lengths[1] - lengths[0]) / 1e-4 < -10
+
+
+def test_reference_cylinder_against_the_reference_planner(plans):
+    tray = plans["tray"]
+    assert tray.summary["tray_length_roots"] == [tray.tray_length]  # a single root
+    assert tray.tray_length == pytest.approx(43.4e-3, abs=0.1e-3)
+    assert tray.summary["residual_elevation_mm"] == pytest.approx(3e-4, rel=0.3)
+    assert plans["upright"].summary["residual_elevation_mm"] == pytest.approx(0.17, rel=0.05)
+    assert plans["zv"].summary["residual_elevation_mm"] == pytest.approx(3e-3, rel=0.3)
+    assert tray.summary["hautus_residual"] < 1e-12 < tray.summary["hautus_margin"]
+
+
+def test_tray_brings_the_controller_modes_to_rest(plans):
+    residual = _residual(plans["tray"])
+    assert np.all(residual[:2] < 1e-9)
+    assert residual[2] > 1e-5  # the left-out third mode is reported, not hidden
+    for method in ("zv", "zvd"):
+        assert _residual(plans[method])[0] < 1e-9
+
+
+def test_only_the_coupled_mode_is_uncontrollable(plans):
+    ratio = plans["tray"].summary["peak_rad"][0] / plans["upright"].summary["peak_rad"][0]
+    assert 1e-5 < ratio < 1e-3  # small, not zero (an independent implementation: 2.3e-4)
+
+
+def test_tray_beats_the_baselines_on_the_cylinder(plans):
+    tray = _residual(plans["tray"]).max()
+    for method in ("upright", "zv", "zvd", "waiter", "tray-untuned"):
+        assert tray < _residual(plans[method]).max(), method
+
+
+def test_flat_output_structure_and_rest_value(model, plans):
+    tray = plans["tray"]
+    flat, tuning = tray.design.flat, tray.design.tuning
+    n = tuning.system.n_coordinates
+    assert np.abs(flat.coefficients[n:]).max() < 1e-9  # only positions in (26)
+    # Relative degree n_c = 2N' + 2: c_fᵀ A^k b = 0 for k < n_c − 1.
+    A, b, c = tuning.system.A, tuning.system.b, flat.coefficients
+    markov = [c @ np.linalg.matrix_power(A, k) @ b for k in range(flat.order)]
+    assert np.abs(markov[:-1]).max() < 1e-9 * abs(markov[-1])
+    trajectory = tray.trajectory
+    q = np.column_stack([trajectory.x_P, trajectory.phi, trajectory.angles[:, :2]])
+    y_f = q @ flat.position_coefficients
+    expected = 0.45 * transition(trajectory.t, trajectory.duration, 6, 1)[0]
+    assert np.abs(y_f - expected).max() < 1e-9  # the linear check's angles reproduce (26)
+    assert trajectory.x_P[-1] == pytest.approx(0.45, abs=1e-12)  # y_f = x_P at rest
+
+
+def test_flat_output_ode_gives_the_input(plans):
+    tray = plans["tray"]
+    flat, t = tray.design.flat, tray.trajectory.t
+    y = 0.45 * transition(t, tray.trajectory.duration, 6, flat.order + 1)
+    by_states = flat.states(y[1:].T)[:, flat.coefficients.size // 2]  # ẍ_P from d/dt of (27)
+    assert np.allclose(flat.input(y.T), by_states, atol=1e-9)
+
+
+def test_heavy_tray_collocates_with_the_first_pendulum(model):
+    tuning = tune_tray_length(model, 0.234, 1e4, 2)
+    first = model.pendulums[0]
+    assert tuning.tray_length == pytest.approx(first.L + first.l, abs=1e-4)
+
+
+def test_rest_to_rest_polynomial():
+    coefficients = transition_coefficients(6)
+    assert coefficients.size == 14  # order 13 = 4N' + 5 for N' = 2
+    s = transition(np.array([0.0, 0.5, 1.0]), 1.0, 6, 8)
+    assert s[0].tolist() == [0.0, 0.5, 1.0]
+    assert np.all(s[1:7, [0, 2]] == 0) and np.all(s[7, [0, 2]] != 0)
+
+
+def test_container_pose_follows_the_pendulum_kinematics(plans):
+    trajectory = plans["tray"].trajectory
+    origin, rotation = trajectory.container_origin(), trajectory.container_rotation()
+    lp = trajectory.pivot_height
+    # O = P + R(φ)(0, 0, −L_P), P = (x_P, 0, L_P) relative to O's start.
+    pivot = np.column_stack([trajectory.x_P, 0 * trajectory.t, np.full_like(trajectory.t, lp)])
+    assert np.allclose(origin, pivot + rotation @ np.array([0, 0, -lp]), atol=1e-14)
+    assert np.allclose(rotation @ np.swapaxes(rotation, 1, 2), np.eye(3), atol=1e-14)
+    dt = trajectory.t[1] - trajectory.t[0]
+    velocity = np.gradient(origin, dt, axis=0)
+    assert np.allclose(velocity[5:-5], trajectory.container_origin_velocity()[5:-5], atol=1e-5)
+
+
+def test_waiter_keeps_the_axis_along_the_specific_force(plans, model):
+    trajectory = plans["waiter"].trajectory
+    axis = trajectory.container_rotation()[:, :, 2]
+    force = trajectory.container_origin_acceleration() + np.array([0, 0, model.g])
+    assert np.allclose(np.cross(axis, force), 0, atol=1e-12)
+    dt = trajectory.t[1] - trajectory.t[0]
+    for value, rate in [
+        (trajectory.phi, trajectory.phid),
+        (trajectory.phid, trajectory.phidd),
+        (trajectory.phidd, trajectory.phiddd),
+    ]:
+        assert np.allclose(np.gradient(value, dt)[5:-5], rate[5:-5], atol=1e-3 * np.abs(rate).max())
+
+
+def test_any_horizontal_direction(model):
+    plan = plan_maneuver(model, direction=(0.0, -2.0))
+    origin = plan.trajectory.container_origin()
+    assert origin[-1] == pytest.approx([0.0, -0.45, 0.0], abs=1e-12)
+    assert np.allclose(plan.trajectory.container_rotation()[:, 0, 0], 1.0)  # pitch about ±x
+
+
+def test_fastest_duration_meets_the_limits(model):
+    duration = fastest_duration(model, 0.45, method="tray", max_pitch=0.2, tolerance=1e-3)
+    assert plan_maneuver(model, duration=duration).summary["max_pitch"] <= 0.2
+    assert plan_maneuver(model, duration=duration - 2e-3).summary["max_pitch"] > 0.2
+
+
+@pytest.mark.parametrize(
+    "options, message",
+    [
+        ({"duration": 0.0}, "duration"),
+        ({"duration": -1.0}, "duration"),
+        ({"control_modes": 4}, "control modes"),
+        ({"method": "zv", "duration": 0.1}, "shaper"),
+        ({"method": "magic"}, "method"),
+        ({"pivot_height": 0.05, "tray_mass": 1e-5}, "No tray length"),
+    ],
+)
+def test_bad_requests_give_one_clear_sentence(model, options, message):
+    with pytest.raises(InputError, match=message) as error:
+        plan_maneuver(model, **options)
+    text = str(error.value)
+    assert text.endswith(".") and text.count(". ") == 0
+
+
+def test_tray_system_sign_of_the_liquid_moment(model):
+    # LHS(20) + LHS(8b) = 0: with a heavy tray at the pendulum mass the system has the tray's and the
+    # first pendulum's frequency sqrt(g / (L_P + L_1 + l_1)) near sqrt(g/l_1) only in the right sign.
+    first = model.pendulums[0]
+    system = tray_system(model, 0.234, 1e4, first.L + first.l, 2)
+    omega = np.sort(np.abs(np.linalg.eigvals(system.A).imag))
+    assert np.any(np.isclose(omega, np.sqrt(model.g / (0.234 + first.L + first.l)), rtol=1e-3))
+
+
+def test_martini_tray_beats_the_baselines():
+    load_model = pytest.importorskip("sloshtray.identification.model_source").load_model
+    martini = load_model("martini")
+    tray = plan_maneuver(martini, method="tray")
+    assert tray.summary["tray_length_roots"] == [tray.tray_length]
+    for method in ("upright", "zv", "zvd", "waiter"):
+        other = plan_maneuver(martini, method=method)
+        assert _residual(tray).max() < _residual(other).max(), method
+        assert tray.summary["residual_elevation_mm"] < other.summary["residual_elevation_mm"]
