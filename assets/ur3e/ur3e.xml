@@ -50,6 +50,11 @@
       Velocity feed-forward: send
       ctrl = q_ref + (kv / kp) qdot_ref, which gives force = kp (q_ref - q) + kv (qdot_ref - qdot).
 
+    Geometry
+      Visual and collision primitives only outline the arm (no effect on the dynamics): the upper arm
+      and forearm tubes sit at [ROS2]'s shoulder_offset 0.120 m and elbow_offset 0.027 m along the
+      joint axes; radii are approximate (base 64 mm, shoulder 45 mm, elbow 38 mm, wrists 32 mm).
+
     Contacts
       Collision geoms (group 3) have contype 2 and conaffinity 1: they touch the world (contype 1) but
       never each other, so the links do not collide among themselves. The base has no collision geom.
