@@ -58,7 +58,7 @@ def meridian_mesh(container: Container, mesh_size: float | None = None) -> MeshT
     with _gmsh_model(size):
         _add_meridian_surface(container, plane="xy")
         gmsh.model.occ.synchronize()
-        return _generate(dim=2, half=False)
+        return _generate(dim=2, half=False, size=size)
 
 
 def volume_mesh(
@@ -88,7 +88,7 @@ def volume_mesh(
             occ.synchronize()
         else:
             _add_discrete_body(container)
-        return _generate(dim=3, half=half)
+        return _generate(dim=3, half=half, size=size)
 
 
 def _checked_size(mesh_size: float | None, container: Container, model: str) -> float:
@@ -119,7 +119,10 @@ def _gmsh_model(size: float) -> Iterator[None]:
                 "Mesh.Algorithm3D": 1,
                 "Mesh.ElementOrder": 2,
                 "Mesh.SecondOrderLinear": 0,
-                "Mesh.HighOrderOptimize": 0,
+                # untangle curved P2 elements that coarse sizes on curved walls invert (gmsh's
+                # optimiser moves only poor elements' nodes, boundary nodes stay on the geometry);
+                # the elastic+optimisation variant (2) aborts the process on some inputs
+                "Mesh.HighOrderOptimize": 1,
                 "Mesh.Optimize": 1,
             }.items():
                 gmsh.option.setNumber(option, value)
@@ -169,7 +172,7 @@ def _add_discrete_body(container: Container) -> None:
     gmsh.model.geo.synchronize()
 
 
-def _generate(dim: int, half: bool) -> MeshTri2 | MeshTet2:
+def _generate(dim: int, half: bool, size: float) -> MeshTri2 | MeshTet2:
     """Mesh the current model and convert it to scikit-fem with named boundaries."""
     gmsh.model.mesh.generate(dim)
     gmsh.model.mesh.setOrder(2)
@@ -178,7 +181,13 @@ def _generate(dim: int, half: bool) -> MeshTri2 | MeshTet2:
     index[node_tags.astype(np.int64)] = np.arange(len(node_tags))
     xyz = coords.reshape(-1, 3)
     etype, per_element, vertices = (_TRIANGLE6, 6, 3) if dim == 2 else (_TETRA10, 10, 4)
-    _, element_nodes = gmsh.model.mesh.getElementsByType(etype)
+    element_tags, element_nodes = gmsh.model.mesh.getElementsByType(etype)
+    inverted = int(np.sum(gmsh.model.mesh.getElementQualities(element_tags, "minDetJac") <= 0))
+    if inverted:
+        raise InputError(
+            f"mesh_size = {size:g} m is too coarse for the curved wall: {inverted} curved elements "
+            "come out inverted; use a smaller mesh_size"
+        )
     t = index[element_nodes.astype(np.int64)].reshape(-1, per_element).T
     if dim == 3:
         t = t[_TETRA10_TO_SKFEM]

@@ -123,12 +123,13 @@ def test_volume_tags_and_curved_wall(half):
         assert np.allclose(facet_nodes(mesh, "symmetry")[1], 0.0, atol=1e-15)
 
 
-def test_no_inverted_elements_on_the_martini_half_model():
-    mesh = volume_mesh(load_container("martini"), 0.008, half=True)
+@pytest.mark.parametrize(("size", "half"), [(0.02, False), (0.02, True), (0.008, True)])
+def test_no_inverted_elements_on_the_curved_martini(size, half):
+    """Coarse P2 tetrahedra on the curved bowl are untangled (they inverted before optimisation)."""
+    mesh = volume_mesh(load_container("martini"), size, half=half)
     basis = tet_basis(mesh)
-    det = basis.mapping.detDF(basis.quadrature[0])
-    assert np.all(det > 0) or np.all(det < 0)
-    assert_tags_complete(mesh, ["free_surface", "wall", "symmetry"])
+    assert np.all(basis.mapping.detDF(basis.quadrature[0]) > 0)
+    assert_tags_complete(mesh, ["free_surface", "wall", *(["symmetry"] if half else [])])
 
 
 def test_meshing_is_deterministic_and_leaves_gmsh_as_found():
