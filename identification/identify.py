@@ -17,9 +17,9 @@ import numpy.typing as npt
 from .container import Container, load_container
 from .elevation_fit import fit_elevation_output
 from .errors import InputError
-from .fe_model import build_fe_model
+from .fe_model import FEModel, build_fe_model
 from .frequency_grid import FrequencyGrid, automatic_grid, user_grid
-from .harmonic_response import harmonic_response
+from .harmonic_response import HarmonicResponse, harmonic_response
 from .identifiability import Identifiability, analyse_identifiability
 from .identification_cache import IdentificationCache, cache_key
 from .modal_estimate import modal_pendulums, modal_theta
@@ -65,6 +65,7 @@ class FEData:
     points: np.ndarray  # (P, 2) elevation points [m]
     eta_sway: np.ndarray  # (K, P) relative elevation Δη for unit sway [m/m], on the fit grid
     eta_pitch: np.ndarray  # (K, P) relative elevation Δη for unit pitch about B [m/rad]
+    reciprocity: float  # max |H_xφ − H_φx| / max |H_xφ| of the FE on the fit grid
 
     def arrays(self) -> dict[str, np.ndarray]:
         """The arrays to cache."""
@@ -78,6 +79,7 @@ class FEData:
             "points": self.points,
             "eta_sway": self.eta_sway,
             "eta_pitch": self.eta_pitch,
+            "reciprocity": np.array(self.reciprocity),
         }
 
     @classmethod
@@ -91,6 +93,7 @@ class FEData:
             points=arrays["points"],
             eta_sway=arrays["eta_sway"],
             eta_pitch=arrays["eta_pitch"],
+            reciprocity=float(arrays["reciprocity"]),
         )
 
     @property
@@ -153,7 +156,10 @@ def identify(
     pivot_height = -container.fill_height
     if use_cache and (entry := cache.load(key)) is not None:
         model, arrays = entry
-        return _from_cache(model, FEData.from_arrays(arrays, pivot_height), scales)
+        try:
+            return _from_cache(model, FEData.from_arrays(arrays, pivot_height), scales)
+        except (KeyError, TypeError, ValueError):
+            pass  # an entry of another layout: identify again and overwrite it
     result = _identify(container, settings, scales, pivot_height)
     cache.store(key, result.model, result.fe.arrays())
     return result
@@ -165,7 +171,6 @@ def _identify(
     scales: TransferScales,
     pivot_height: float,
 ) -> IdentificationResult:
-
     n = settings.n_pendulums
     fe = build_fe_model(container, model=settings.fe_model, mesh_size=settings.mesh_size)
     frequencies, modal_masses, modal_hinges = modal_pendulums(fe)
@@ -180,42 +185,24 @@ def _identify(
         grid = user_grid(settings.frequencies_hz, peaks)
     else:
         grid = automatic_grid(peaks, n, fmax_hz=settings.fmax_hz)
-    plot_omega = 2 * np.pi * np.linspace(0, PLOT_RANGE * grid.fmax_hz, PLOT_POINTS + 1)[1:]
-    in_range = frequencies <= PLOT_RANGE * grid.fmax_hz
-    frequencies, excitable = frequencies[in_range], excitable[in_range]
-    points = fe.wall_points
-    fit_response = harmonic_response(fe, grid.omega, pivot_height, points=points)
-    plot_response = harmonic_response(fe, plot_omega, pivot_height)
-    reciprocity = float(
-        np.abs(fit_response.H_xphi - fit_response.H_phix).max() / np.abs(fit_response.H_xphi).max()
-    )
-    if reciprocity > RECIPROCITY_TOLERANCE:
-        warnings.warn(
-            f"The FE transfer functions break reciprocity: max |H_xφ − H_φx| is {reciprocity:.1e} "
-            "of max |H_xφ|.",
-            stacklevel=2,
-        )
-    data = FEData(
-        mode_frequencies_hz=frequencies,
-        excitable=excitable,
-        fit=_transfer_data(fit_response, grid.omega, pivot_height),
-        plot=_transfer_data(plot_response, plot_omega, pivot_height),
-        points=points,
-        # Δη = p/(ρg) + xφ: the surface relative to the tilted container (φ = 1 in the pitch case)
-        eta_sway=np.asarray(fit_response.eta_sway),
-        eta_pitch=np.asarray(fit_response.eta_pitch) + points[:, 0],
-    )
+    data = _fe_data(fe, grid, pivot_height, frequencies, excitable)
     lengths = pendulum_lengths(2 * np.pi * peaks[:n], container.g)
     modal_start = modal_theta(
-        modal_masses[modal_masses > EXCITABLE_FRACTION * container.liquid_mass][:n],
-        modal_hinges[modal_masses > EXCITABLE_FRACTION * container.liquid_mass][:n],
+        modal_masses[excitable][:n],
+        modal_hinges[excitable][:n],
         lengths,
         container.liquid_mass,
         container.centre_of_mass_depth,
     )
     fit = fit_pendulum_model(data.fit, lengths, scales, container.density, starts=[modal_start])
     elevation = fit_elevation_output(
-        fit.model, grid.omega, pivot_height, points, data.eta_sway, data.eta_pitch, scales.length
+        fit.model,
+        grid.omega,
+        pivot_height,
+        data.points,
+        data.eta_sway,
+        data.eta_pitch,
+        scales.length,
     )
     identifiability = analyse_identifiability(fit.model, grid.omega, pivot_height, scales)
     record = {
@@ -225,9 +212,9 @@ def _identify(
         "fe": {
             "model": settings.fe_model,
             "dofs": int(fe.n_dofs),
-            "mode_frequencies_hz": frequencies.tolist(),
-            "excitable": excitable.tolist(),
-            "reciprocity": reciprocity,
+            "mode_frequencies_hz": data.mode_frequencies_hz.tolist(),
+            "excitable": data.excitable.tolist(),
+            "reciprocity": data.reciprocity,
         },
         "scales": {
             "liquid_mass": scales.liquid_mass,
@@ -254,13 +241,46 @@ def _identify(
     return IdentificationResult(model, grid, scales, data, identifiability)
 
 
-def _transfer_data(response: Any, omega: np.ndarray, pivot_height: float) -> TransferData:
+def _fe_data(
+    fe: FEModel,
+    grid: FrequencyGrid,
+    pivot_height: float,
+    frequencies: np.ndarray,
+    excitable: np.ndarray,
+) -> FEData:
+    """Harmonic FE data on the fit grid (with wall elevations) and on the plot grid; reciprocity."""
+    plot_omega = 2 * np.pi * np.linspace(0, PLOT_RANGE * grid.fmax_hz, PLOT_POINTS + 1)[1:]
+    in_range = frequencies <= PLOT_RANGE * grid.fmax_hz
+    points = fe.wall_points
+    fit = harmonic_response(fe, grid.omega, pivot_height, points=points)
+    plot = harmonic_response(fe, plot_omega, pivot_height)
+    reciprocity = float(np.abs(fit.H_xphi - fit.H_phix).max() / np.abs(fit.H_xphi).max())
+    if reciprocity > RECIPROCITY_TOLERANCE:
+        warnings.warn(
+            f"The FE transfer functions break reciprocity: max |H_xφ − H_φx| is {reciprocity:.1e} "
+            "of max |H_xφ|.",
+            stacklevel=3,
+        )
+    return FEData(
+        mode_frequencies_hz=frequencies[in_range],
+        excitable=excitable[in_range],
+        fit=_transfer_data(fit),
+        plot=_transfer_data(plot),
+        points=points,
+        # Δη = p/(ρg) + xφ: the surface relative to the tilted container (φ = 1 in the pitch case)
+        eta_sway=fit.eta_sway,
+        eta_pitch=fit.eta_pitch + points[:, 0],
+        reciprocity=reciprocity,
+    )
+
+
+def _transfer_data(response: HarmonicResponse) -> TransferData:
     return TransferData(
-        omega=omega,
-        H_xx=np.asarray(response.H_xx, dtype=float),
-        H_xphi=np.asarray(response.H_xphi, dtype=float),
-        H_phiphi=np.asarray(response.H_phiphi, dtype=float),
-        pivot_height=pivot_height,
+        omega=response.omega,
+        H_xx=response.H_xx,
+        H_xphi=response.H_xphi,
+        H_phiphi=response.H_phiphi,
+        pivot_height=response.pivot_height,
     )
 
 
