@@ -9,8 +9,9 @@ normal, turned by Rx(π) so that the glass stands upright under a flange that po
   with a wall thickness, plus stem and foot cylinders; mass and inertia from glass density and volume);
   the site ``container_frame`` marks the container origin.
 - ``liquid``: welded to the glass; its inertial is the frozen mass m0 at depth L0 with inertia I0
-  about the pitch and roll axes (paper Fig. 2); its site ``liquid_frame`` carries the force and torque
-  sensors that measure what the container exerts on the whole liquid.
+  about the pitch and roll axes (paper Fig. 2; the liquid does not turn with a yaw, so no inertia
+  about the axis); its site ``liquid_frame`` carries the force and torque sensors that measure what
+  the container exerts on the whole liquid.
 - ``pendulum_i``: hinged at depth L_i on the axis by two hinges, about y (the paper's φ_i, same sign
   as eq. (6)) and about x, with a point mass m_i a rod length l_i below the pivot. The rod is massless,
   nothing collides, and each hinge has viscous damping 2 ζ_i m_i l_i² ω_i so that mode i decays with

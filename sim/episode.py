@@ -1,0 +1,283 @@
+"""One headless MuJoCo episode: the UR3e carries the glass along a planned container trajectory.
+
+Lifecycle: build (glass part + UR3e scene) → IK (the plan's container poses become tool targets, mink
+tracks them; a plan beyond the UR3e's limits is refused with a sentence naming joint and time) →
+reset (the robot at the start configuration, settled under the payload with the pendulums at rest)
+→ per physics step: the servo reference interpolated from the IK samples, with velocity feed-forward
+→ collect traces → metrics. The container pose handed to the robot is the planner's exact pendulum
+kinematics (``Trajectory.container_origin``/``container_rotation``), placed on the task line.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import mujoco
+import numpy as np
+import numpy.typing as npt
+
+from sloshtray.control.trajectory import Trajectory
+from sloshtray.identification.errors import InputError
+from sloshtray.identification.pendulum_model import PendulumModel
+
+from .episode_metrics import EpisodeTraces, episode_record
+from .glass_part import GlassOptions, build_glass_part
+from .ik_tracker import JointTrajectory, build_ik_model, joint_speed_limits, track_tool_trajectory
+from .recording import BodySamples
+from .scene import Scene, build_scene
+from .ur3e_kinematics import HOME, JOINT_NAMES
+from .ur3e_servo import feedforward_ctrl, servo_gains
+from .workspace import TaskPlacement
+
+SETTLE_SECONDS = 1.0  # rest before the move: the arm sags under the payload, the pendulums settle
+SETTLE_DAMPING_RATIO = 1.0  # pendulum damping during the settling only
+
+
+@dataclass(frozen=True)
+class EpisodeOptions:
+    """Physics rate [Hz], per-mode damping ratios, glass geometry, recording rate of the 3-D poses."""
+
+    physics_rate: float = 1000.0
+    damping_ratios: tuple[float, ...] | None = None
+    glass: GlassOptions = field(default_factory=GlassOptions)
+    pose_rate: float = 50.0  # [Hz] body poses kept for the 3-D recording (0: none)
+
+
+@dataclass
+class EpisodeResult:
+    """What an episode produced: the flat record, the traces and the timings [s] of its stages."""
+
+    record: dict[str, Any]
+    traces: EpisodeTraces
+    joint_trajectory: JointTrajectory
+    scene: Scene
+    bodies: BodySamples | None
+    timings: dict[str, float]
+
+
+def container_targets(
+    trajectory: Trajectory, placement: TaskPlacement
+) -> tuple[np.ndarray, np.ndarray]:
+    """World positions (T, 3) and rotations (T, 3, 3) of the container frame along the plan."""
+    direction = np.append(trajectory.direction, 0.0)
+    if not np.allclose(direction, placement.direction, atol=1e-9):
+        raise InputError(
+            f"The plan's direction {trajectory.direction.tolist()} differs from the task line's "
+            f"{placement.direction[:2].tolist()}."
+        )
+    positions = placement.start + trajectory.container_origin()
+    return positions, trajectory.container_rotation() @ placement.rotation
+
+
+def steps_per_sample(sample_period: float, physics_rate: float) -> int:
+    """Physics steps per control sample; InputError unless the control period is a whole multiple."""
+    ratio = sample_period * physics_rate
+    steps = round(ratio)
+    if steps < 1 or abs(ratio - steps) > 1e-6 * max(ratio, 1.0):
+        raise InputError(
+            f"--physics-rate {physics_rate:g} Hz is not a whole multiple of the plan's sample rate "
+            f"{1 / sample_period:g} Hz."
+        )
+    return steps
+
+
+def check_joint_speeds(joints: JointTrajectory, limits: np.ndarray) -> float:
+    """The peak joint speed as a fraction of the UR3e limit; InputError naming joint and time beyond 1."""
+    ratio = np.abs(joints.qd) / limits
+    k, joint = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+    if ratio[k, joint] > 1.0:
+        raise InputError(
+            f"The plan needs {JOINT_NAMES[joint]} at {abs(joints.qd[k, joint]):.3f} rad/s at "
+            f"t = {joints.t[k]:.3f} s, {ratio[k, joint]:.2f} times the UR3e's speed limit."
+        )
+    return float(ratio[k, joint])
+
+
+def _settle(scene: Scene, q_start: np.ndarray) -> None:
+    """Hold q_start while the arm sags under the payload and the (damped) pendulums come to rest."""
+    physics, part = scene.physics, scene.part
+    scene.set_joint_positions(q_start)
+    hinges = physics.bind(part.hinges_y + part.hinges_x)
+    damping = hinges.damping.copy()
+    m, l = part.model.masses, part.model.lengths
+    critical = 2 * SETTLE_DAMPING_RATIO * m * l**2 * part.model.natural_frequencies
+    hinges.damping = np.concatenate([critical, critical])
+    mujoco.mj_step(physics.model.ptr, physics.data.ptr, round(SETTLE_SECONDS / physics.timestep()))
+    hinges.damping = damping
+    physics.data.time = 0.0
+    mujoco.mj_forward(physics.model.ptr, physics.data.ptr)
+
+
+def run_episode(
+    model: PendulumModel,
+    trajectory: Trajectory,
+    placement: TaskPlacement,
+    inner_profile: npt.ArrayLike,
+    *,
+    tray_mass: float,
+    distance: float,
+    options: EpisodeOptions | None = None,
+) -> EpisodeResult:
+    """Run the planned move in MuJoCo and measure it (see the module docstring)."""
+    options = options or EpisodeOptions()
+    wall_start = time.perf_counter()
+    damping = None if options.damping_ratios is None else np.asarray(options.damping_ratios)
+    part = build_glass_part(model, inner_profile, options.glass, damping)
+    scene = build_scene(part, options.physics_rate)
+    dt = float(trajectory.t[1] - trajectory.t[0])
+    substeps = steps_per_sample(dt, options.physics_rate)
+
+    ik_start = time.perf_counter()
+    positions, rotations = container_targets(trajectory, placement)
+    ik_model = build_ik_model(part.tool_position, part.tool_rotation)
+    joints = track_tool_trajectory(ik_model, positions, rotations, dt, q_start=HOME)
+    speed_ratio = check_joint_speeds(joints, joint_speed_limits(ik_model))
+    ik_seconds = time.perf_counter() - ik_start
+
+    physics_start = time.perf_counter()
+    _settle(scene, joints.q[0])
+    traces, bodies, torque_ratio = _simulate(
+        scene, joints, positions, rotations, substeps, placement.direction, options.pose_rate
+    )
+    physics_seconds = time.perf_counter() - physics_start
+
+    metrics_start = time.perf_counter()
+    record = episode_record(
+        model,
+        traces,
+        move_duration=trajectory.duration,
+        distance=distance,
+        tray_mass=tray_mass,
+        method=trajectory.method,
+        joint_speed_ratio=speed_ratio,
+        wall_seconds=time.perf_counter() - wall_start,
+        damping_ratios=damping,
+    )
+    record["max_torque_ratio"] = torque_ratio
+    record["physics_rate_hz"] = options.physics_rate
+    metrics_seconds = time.perf_counter() - metrics_start
+    record["physics_real_time_factor"] = record["sim_seconds"] / physics_seconds
+    timings = {"ik": ik_seconds, "physics": physics_seconds, "metrics": metrics_seconds}
+    return EpisodeResult(record, traces, joints, scene, bodies, timings)
+
+
+def _simulate(
+    scene: Scene,
+    joints: JointTrajectory,
+    target_positions: np.ndarray,
+    target_rotations: np.ndarray,
+    substeps: int,
+    direction: np.ndarray,
+    pose_rate: float,
+) -> tuple[EpisodeTraces, BodySamples | None, float]:
+    """Step the physics through the joint trajectory and sample everything at every physics step.
+
+    Row k holds the state at t_k: positions and speeds read before ``mj_step``, the quantities that
+    ``mj_step`` computes from that state (site poses, sensors, actuator forces) read after it.
+    """
+    physics, part = scene.physics, scene.part
+    m, d = physics.model.ptr, physics.data.ptr
+    robot = physics.bind(scene.joints)
+    hinges_y, hinges_x = physics.bind(part.hinges_y), physics.bind(part.hinges_x)
+    q_adr, v_adr = robot.qposadr, robot.dofadr
+    y_adr, yv_adr, x_adr = hinges_y.qposadr, hinges_y.dofadr, hinges_x.qposadr
+    site = physics.bind(part.container_frame).element_id
+    sensors = [physics.bind(s) for s in (part.force_sensor, part.torque_sensor)]
+    sensor_slices = [slice(int(s.adr), int(s.adr) + int(s.dim)) for s in sensors]
+    actuators = physics.bind(scene.actuators)
+    actuator_ids = actuators.element_id
+    kp, kv = servo_gains(m, actuator_ids)
+    force_limit = np.abs(m.actuator_forcerange[actuator_ids]).max(axis=1)
+
+    steps = (joints.t.size - 1) * substeps
+    rows = steps + 1
+    h = m.opt.timestep
+    t = h * np.arange(rows)
+    q_ref = np.column_stack([np.interp(t, joints.t, joints.q[:, j]) for j in range(6)])
+    qd_ref = np.column_stack([np.interp(t, joints.t, joints.qd[:, j]) for j in range(6)])
+    ctrl = feedforward_ctrl(kp, kv, q_ref, qd_ref)
+    n = part.model.n_pendulums
+    pose_every = max(1, round(1.0 / (pose_rate * h))) if pose_rate > 0 else 0
+    out = {
+        "q": np.empty((rows, 6)),
+        "qd": np.empty((rows, 6)),
+        "phi": np.empty((rows, n)),
+        "phid": np.empty((rows, n)),
+        "lateral": np.empty((rows, n)),
+        "position": np.empty((rows, 3)),
+        "rotation": np.empty((rows, 3, 3)),
+        "sensors": [np.empty((rows, 3)) for _ in sensor_slices],
+    }
+    qpos_samples = []
+    peak_force = np.zeros(6)
+    for k in range(rows):
+        out["q"][k] = d.qpos[q_adr]
+        out["qd"][k] = d.qvel[v_adr]
+        out["phi"][k] = d.qpos[y_adr]
+        out["phid"][k] = d.qvel[yv_adr]
+        out["lateral"][k] = d.qpos[x_adr]
+        if pose_every and k % pose_every == 0:
+            qpos_samples.append((t[k], d.qpos.copy()))
+        d.ctrl[actuator_ids] = ctrl[k]
+        if k < steps:
+            mujoco.mj_step(m, d)
+        else:
+            mujoco.mj_forward(m, d)
+        out["position"][k] = d.site_xpos[site]
+        out["rotation"][k] = d.site_xmat[site].reshape(3, 3)
+        for store, where in zip(out["sensors"], sensor_slices, strict=True):
+            store[k] = d.sensordata[where]
+        np.maximum(peak_force, np.abs(d.actuator_force[actuator_ids]), out=peak_force)
+    force, torque = out["sensors"]
+    rotation = out["rotation"]
+    traces = EpisodeTraces(
+        t=t,
+        direction=np.asarray(direction, dtype=float),
+        container_position=out["position"],
+        container_rotation=rotation,
+        target_position=_resample(joints.t, target_positions, t),
+        target_rotation=_resample_rotations(joints.t, target_rotations, t),
+        pendulum_angles=out["phi"],
+        pendulum_rates=out["phid"],
+        lateral_angles=out["lateral"],
+        joint_positions=out["q"],
+        joint_velocities=out["qd"],
+        joint_commands=q_ref,
+        liquid_force=-np.einsum("tij,tj->ti", rotation, force),
+        liquid_torque=-np.einsum("tij,tj->ti", rotation, torque),
+    )
+    bodies = _body_poses(m, qpos_samples) if qpos_samples else None
+    return traces, bodies, float((peak_force / force_limit).max())
+
+
+def _resample(t_in: np.ndarray, values: np.ndarray, t_out: np.ndarray) -> np.ndarray:
+    """Linear interpolation of (T, k) samples to new times."""
+    return np.column_stack([np.interp(t_out, t_in, values[:, j]) for j in range(values.shape[1])])
+
+
+def _resample_rotations(t_in: np.ndarray, rotations: np.ndarray, t_out: np.ndarray) -> np.ndarray:
+    """Rotations at new times: elementwise linear interpolation, re-orthonormalised (small steps)."""
+    flat = _resample(t_in, rotations.reshape(-1, 9), t_out).reshape(-1, 3, 3)
+    u, _, vt = np.linalg.svd(flat)
+    return u @ vt
+
+
+def _body_poses(m: mujoco.MjModel, samples: list[tuple[float, np.ndarray]]) -> BodySamples:
+    """World poses of every body with visual geoms at the sampled joint states (forward kinematics)."""
+    data = mujoco.MjData(m)
+    bodies = sorted({int(b) for b in m.geom_bodyid if b > 0})
+    positions = np.empty((len(samples), len(bodies), 3))
+    quaternions = np.empty((len(samples), len(bodies), 4))
+    for k, (_, qpos) in enumerate(samples):
+        data.qpos[:] = qpos
+        mujoco.mj_kinematics(m, data)
+        positions[k] = data.xpos[bodies]
+        quaternions[k] = data.xquat[bodies]
+    return BodySamples(
+        t=np.array([s[0] for s in samples]),
+        bodies=bodies,
+        positions=positions,
+        quaternions=quaternions,
+    )

@@ -1,0 +1,199 @@
+"""What an episode measured, reduced to the flat record of the issue (slosh, tracking, speed, timing).
+
+All slosh measures follow DESIGN.md: the amplitude of pendulum i is √(φ_i² + (φ̇_i/ω_i)²), the
+elevation Δη comes from the model's surface-elevation output at the wall points on the motion axis,
+``peak_*`` is the maximum during the move and ``residual_*`` the maximum over the three first-mode
+periods after it. The pendulum angles are MuJoCo's hinge angles about the container's y axis (the
+paper's φ_i, relative to the container axis); the container motion is the one MuJoCo produced.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from sloshtray.control.pendulum_response import pendulum_response
+from sloshtray.identification.pendulum_model import PendulumModel
+
+RESIDUAL_PERIODS = 3  # first-mode periods after the move that count as "residual" (DESIGN.md)
+
+
+@dataclass(frozen=True)
+class EpisodeTraces:
+    """Samples of one episode at every physics step (T rows); world frame unless said otherwise.
+
+    ``direction`` is the horizontal unit vector of the motion (the container's x axis); the pitch
+    axis is e_z × direction. Accelerations are second differences of the sampled container pose: with
+    stiff servos under ``implicitfast`` the velocity update is implicit, so MuJoCo's explicit
+    ``qacc`` (and its acceleration sensors) differ from the motion the integrator actually produces.
+    ``liquid_force`` and ``liquid_torque`` are the liquid's reaction on the container [N], [N m]
+    about the container origin.
+    """
+
+    t: np.ndarray  # (T,) [s]
+    direction: np.ndarray  # (3,)
+    container_position: np.ndarray  # (T, 3) [m]
+    container_rotation: np.ndarray  # (T, 3, 3) container → world
+    target_position: np.ndarray  # (T, 3) [m] planned container origin at the same times
+    target_rotation: np.ndarray  # (T, 3, 3)
+    pendulum_angles: np.ndarray  # (T, N) [rad] hinges about the container y axis, φ_i
+    pendulum_rates: np.ndarray  # (T, N) [rad/s]
+    lateral_angles: np.ndarray  # (T, N) [rad] hinges about the container x axis
+    joint_positions: np.ndarray  # (T, 6) [rad] measured
+    joint_velocities: np.ndarray  # (T, 6) [rad/s] measured
+    joint_commands: np.ndarray  # (T, 6) [rad] IK reference in force at that step
+    liquid_force: np.ndarray  # (T, 3) [N]
+    liquid_torque: np.ndarray  # (T, 3) [N m]
+
+    @property
+    def pitch_axis(self) -> np.ndarray:
+        """e_z × direction, the axis of positive pitch."""
+        return np.cross([0.0, 0.0, 1.0], self.direction)
+
+    @property
+    def pitch(self) -> np.ndarray:
+        """Container pitch φ [rad] about the pitch axis: the axis tilts towards +direction for φ > 0."""
+        axis = self.container_rotation[:, :, 2]
+        return np.arctan2(axis @ self.direction, axis[:, 2])
+
+    @property
+    def origin_acceleration_along(self) -> np.ndarray:
+        """ẍ_O [m/s²]: acceleration of the container origin along the container's own x axis.
+
+        This is the input of (8c) that stays right at a finite pitch: written in the container frame,
+        a pendulum feels the origin acceleration along the tilted x axis (a horizontal component
+        would add ẍ(1 − cos φ), which at the tray's pitch is as large as what the tray cancels).
+        """
+        acceleration = second_difference(self.container_position, self.t)
+        return np.einsum("ti,ti->t", acceleration, self.container_rotation[:, :, 0])
+
+    @property
+    def pitch_acceleration(self) -> np.ndarray:
+        """φ̈ [rad/s²] about the pitch axis."""
+        return second_difference(self.pitch, self.t)
+
+
+def second_difference(values: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """d²/dt² of uniformly sampled values: (v_{k+1} − 2v_k + v_{k−1})/h², ends copied from neighbours."""
+    h = float(t[1] - t[0])
+    result = np.empty_like(values)
+    result[1:-1] = (values[2:] - 2 * values[1:-1] + values[:-2]) / h**2
+    result[0], result[-1] = result[1], result[-2]
+    return result
+
+
+def position_errors(traces: EpisodeTraces) -> np.ndarray:
+    """|p − p_target| [m] of the container origin at every sample."""
+    return np.linalg.norm(traces.container_position - traces.target_position, axis=1)
+
+
+def orientation_errors(traces: EpisodeTraces) -> np.ndarray:
+    """Rotation angle [rad] between the container's actual and target orientation at every sample."""
+    relative = np.einsum("tji,tjk->tik", traces.target_rotation, traces.container_rotation)
+    cosine = (np.trace(relative, axis1=1, axis2=2) - 1.0) / 2.0
+    return np.arccos(np.clip(cosine, -1.0, 1.0))
+
+
+def surface_elevation(model: PendulumModel, traces: EpisodeTraces) -> np.ndarray:
+    """Δη [m] at the model's elevation points, (T, P), from MuJoCo's angles and container motion."""
+    if model.elevation is None:
+        raise ValueError("the pendulum model has no surface-elevation output")
+    return model.elevation.evaluate(
+        traces.pendulum_angles, traces.pitch, traces.origin_acceleration_along, model.g
+    )
+
+
+def linear_prediction(
+    model: PendulumModel, traces: EpisodeTraces, damping_ratios: np.ndarray | None = None
+) -> np.ndarray:
+    """φ_i (T, N) of the linear model (8c) driven by the container motion MuJoCo produced.
+
+    It starts from MuJoCo's pendulum state at the first sample (the settled rest of the episode).
+    """
+    angles, _ = pendulum_response(
+        model,
+        traces.t,
+        traces.origin_acceleration_along,
+        traces.pitch,
+        traces.pitch_acceleration,
+        damping_ratios=damping_ratios,
+        initial=np.column_stack([traces.pendulum_angles[0], traces.pendulum_rates[0]]),
+    )
+    return angles
+
+
+def embedding_errors(simulated: np.ndarray, linear: np.ndarray) -> tuple[float, np.ndarray]:
+    """RMS of MuJoCo − linear angles relative to the RMS of the linear ones: all together, per pendulum."""
+    difference = simulated - linear
+    overall = float(np.sqrt(np.mean(difference**2) / np.mean(linear**2)))
+    per_pendulum = np.sqrt(np.mean(difference**2, axis=0) / np.mean(linear**2, axis=0))
+    return overall, per_pendulum
+
+
+def slosh_windows(
+    t: np.ndarray, move_duration: float, first_period: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Boolean masks of the move (t ≤ duration) and of the residual window (three periods after it)."""
+    move = t <= move_duration
+    residual = (t > move_duration) & (t <= move_duration + RESIDUAL_PERIODS * first_period)
+    return move, residual
+
+
+def episode_record(
+    model: PendulumModel,
+    traces: EpisodeTraces,
+    *,
+    move_duration: float,
+    distance: float,
+    tray_mass: float,
+    method: str,
+    joint_speed_ratio: float,
+    wall_seconds: float,
+    damping_ratios: np.ndarray | None = None,
+) -> dict[str, Any]:
+    """The flat JSON record of one episode (keys of issue 5; lengths in the unit their name says).
+
+    Per-pendulum values are lists in pendulum order, as in the plan summary (``peak_rad``,
+    ``residual_rad``). ``embedding_rms`` is the RMS of MuJoCo's φ_i minus the linear model's, relative
+    to the RMS of the linear model's, over the whole episode and all pendulums.
+    """
+    omega = model.natural_frequencies
+    move, residual = slosh_windows(traces.t, move_duration, 2 * np.pi / omega[0])
+    amplitude = np.hypot(traces.pendulum_angles, traces.pendulum_rates / omega)
+    elevation = np.abs(surface_elevation(model, traces))
+    linear = linear_prediction(model, traces, damping_ratios)
+    embedding, embedding_each = embedding_errors(traces.pendulum_angles, linear)
+    sim_seconds = float(traces.t[-1] - traces.t[0])
+    record: dict[str, Any] = {
+        "method": method,
+        "distance": distance,
+        "duration": move_duration,
+        "tray_mass": tray_mass,
+        "residual_elevation_mm": 1e3 * float(elevation[residual].max(initial=0.0)),
+        "peak_elevation_mm": 1e3 * float(elevation[move].max(initial=0.0)),
+    }
+    record["peak_rad"] = amplitude[move].max(axis=0, initial=0.0).tolist()
+    record["residual_rad"] = amplitude[residual].max(axis=0, initial=0.0).tolist()
+    speed = np.abs(traces.joint_velocities)
+    record.update(
+        {
+            "max_pitch": float(np.abs(traces.pitch).max()),
+            "max_lateral_rad": float(np.abs(traces.lateral_angles).max()),
+            "max_tracking_error_mm": 1e3 * float(position_errors(traces).max()),
+            "max_orientation_error_mrad": 1e3 * float(orientation_errors(traces).max()),
+            "max_joint_speed_ratio": joint_speed_ratio,
+            "max_joint_speed": float(speed.max()),
+            "embedding_rms": embedding,
+            "embedding_rms_per_pendulum": embedding_each.tolist(),
+        }
+    )
+    record.update(
+        {
+            "sim_seconds": sim_seconds,
+            "wall_seconds": wall_seconds,
+            "real_time_factor": sim_seconds / wall_seconds if wall_seconds > 0 else float("inf"),
+        }
+    )
+    return record
