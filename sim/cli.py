@@ -18,6 +18,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "sloshtray.control.plan_command",
     "sloshtray.identification.identify_command",
     "sloshtray.sim.replay_command",
+    "sloshtray.control.validate_command",
 )
 
 
