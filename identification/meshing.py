@@ -7,17 +7,14 @@ arrays in ``mesh.boundaries``): ``free_surface``, ``wall``, and ``axis`` (meridi
 (half model). The curved walls are gmsh's exact geometry (the container's Bézier pieces), and the
 order-2 nodes lie on it, so curved walls stay curved.
 
-gmsh is a process-wide singleton and not thread-safe: meshing is serialised by a lock, runs in its own
-gmsh model, and initialises/finalises gmsh only when it was not running before. Options are fixed and
-single-threaded, so the same container and size give the same mesh.
+gmsh runs through ``gmsh_session.gmsh_model`` (serialised, fixed single-threaded options), so the same
+container and size give the same mesh.
 """
 
 from __future__ import annotations
 
 import math
-import threading
-from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import AbstractContextManager
 
 import gmsh
 import numpy as np
@@ -25,11 +22,11 @@ from skfem import MeshTet2, MeshTri2
 
 from .container import Container
 from .errors import InputError, SloshtrayError
+from .gmsh_session import gmsh_model
 
 # Default element size as a fraction of the container's characteristic length (H2 tunes these).
 MESH_SIZE_FRACTION: dict[str, float] = {"meridian": 0.08, "volume": 0.2}
 
-_LOCK = threading.Lock()
 _TRIANGLE6, _TETRA10 = 9, 11
 # gmsh numbers the last two edges of a 10-node tetrahedron (2-3, 1-3) the other way round from
 # scikit-fem (1-3, 2-3); the same permutation as meshio's gmsh reader.
@@ -98,39 +95,26 @@ def _checked_size(mesh_size: float | None, container: Container, model: str) -> 
     return float(size)
 
 
-@contextmanager
-def _gmsh_model(size: float) -> Iterator[None]:
-    """A fresh gmsh model with the fixed meshing options; gmsh finalised after if started here."""
-    with _LOCK:
-        started = not gmsh.isInitialized()
-        if started:
-            gmsh.initialize(readConfigFiles=False, interruptible=False)
-        try:
-            gmsh.model.add("sloshtray-liquid")
-            for option, value in {
-                "General.Terminal": 0,
-                "General.NumThreads": 1,
-                "Mesh.MeshSizeMax": size,
-                "Mesh.MeshSizeMin": 0.0,
-                "Mesh.MeshSizeFromPoints": 0,
-                "Mesh.MeshSizeFromCurvature": 0,
-                "Mesh.MeshSizeExtendFromBoundary": 1,
-                "Mesh.Algorithm": 6,
-                "Mesh.Algorithm3D": 1,
-                "Mesh.ElementOrder": 2,
-                "Mesh.SecondOrderLinear": 0,
-                # untangle curved P2 elements that coarse sizes on curved walls invert (gmsh's
-                # optimiser moves only poor elements' nodes, boundary nodes stay on the geometry);
-                # the elastic+optimisation variant (2) aborts the process on some inputs
-                "Mesh.HighOrderOptimize": 1,
-                "Mesh.Optimize": 1,
-            }.items():
-                gmsh.option.setNumber(option, value)
-            yield
-        finally:
-            gmsh.model.remove()
-            if started:
-                gmsh.finalize()
+def _gmsh_model(size: float) -> AbstractContextManager[None]:
+    """A fresh gmsh model with the fixed meshing options for element size ``size`` [m]."""
+    return gmsh_model(
+        {
+            "Mesh.MeshSizeMax": size,
+            "Mesh.MeshSizeMin": 0.0,
+            "Mesh.MeshSizeFromPoints": 0,
+            "Mesh.MeshSizeFromCurvature": 0,
+            "Mesh.MeshSizeExtendFromBoundary": 1,
+            "Mesh.Algorithm": 6,
+            "Mesh.Algorithm3D": 1,
+            "Mesh.ElementOrder": 2,
+            "Mesh.SecondOrderLinear": 0,
+            # untangle curved P2 elements that coarse sizes on curved walls invert (gmsh's optimiser
+            # moves only poor elements' nodes, boundary nodes stay on the geometry); the
+            # elastic+optimisation variant (2) aborts the whole process on some inputs
+            "Mesh.HighOrderOptimize": 1,
+            "Mesh.Optimize": 1,
+        }
+    )
 
 
 def _add_meridian_surface(container: Container, plane: str) -> int:
