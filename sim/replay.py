@@ -20,9 +20,12 @@ Kinematics, from the trajectory's tracked point P and orientation q:
 
 The predicted height is the maximum wall elevation over the perimeter relative to the container, as the
 cameras on the container measure it: for the m = 1 field Δη(θ) = cos θ·Δη_x + sin θ·Δη_y it is
-√(Δη_x² + Δη_y²). Δη_x, Δη_y are the model's :class:`ElevationOutput` at its +x wall point; its
-linearised tilt term R φ is replaced by the exact geometric R tan φ (a level surface seen from the
-tilted container), the tilt term of the data README's caveat 4.
+√(Δη_x² + Δη_y²). Each of Δη_x, Δη_y is the sloshing relative to the level surface, the model's
+:class:`ElevationOutput` at its +x wall point evaluated with the absolute pendulum angles φ_i + φ,
+plus the tilt term R tan φ: the level surface seen from the tilted container (data README, caveat 4).
+For the closed-form cylinder this is the output's own Δη = Cφ_i + D(ẍ_O − gφ)/g with its linear tilt
+share R φ made exact; for an identified model it also keeps the geometric term exact when the fitted
+output's static gain −(ΣC + D) differs from R.
 """
 
 from __future__ import annotations
@@ -116,8 +119,8 @@ def replay(
 
     ``tracked_point_height`` L_P [m] is the height of the trajectory's point above the undisturbed free
     surface on the axis; ``damping_ratios`` ζ_i per pendulum (default undamped); ``hold`` [s] of rest
-    appended after the motion so that the decay can be compared; ``exact_tilt`` False keeps the
-    model's linearised tilt term R φ instead of R tan φ.
+    appended after the motion so that the decay can be compared; ``exact_tilt`` False takes the
+    linearised tilt term R φ instead of R tan φ.
     """
     index, radius = wall_point(model)
     t, position, quaternion = held(trace, hold)
@@ -135,12 +138,13 @@ def replay(
         angles[:, :, axis], _ = pendulum_response(
             model, t, along[:, axis], tilt[:, axis], tilt_acceleration[:, axis], zeta
         )
-        linear = model.elevation.evaluate(
-            angles[:, :, axis], tilt[:, axis], along[:, axis], model.g
+        # Sloshing relative to the level surface: the output with the pendulums' absolute angles
+        # φ_i + φ and no pitch; then the level surface seen from the tilted container.
+        level = model.elevation.evaluate(
+            angles[:, :, axis] + tilt[:, axis, None], 0.0 * tilt[:, axis], along[:, axis], model.g
         )
-        elevation[:, axis] = linear[:, index]
-        if exact_tilt:
-            elevation[:, axis] += radius * (np.tan(tilt[:, axis]) - tilt[:, axis])
+        seen = np.tan(tilt[:, axis]) if exact_tilt else tilt[:, axis]
+        elevation[:, axis] = level[:, index] + radius * seen
     return Replay(
         t=t,
         elevation=elevation,

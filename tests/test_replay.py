@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from sloshtray.identification.analytic import cylinder_frequencies, cylinder_model
 from sloshtray.identification.assets import asset_path
@@ -13,7 +14,7 @@ from sloshtray.identification.errors import InputError
 from sloshtray.identification.model_source import load_model
 from sloshtray.sim.cli import main
 from sloshtray.sim.damping import fit_decay, mikishev_dorozhkin_damping, stokes_damping
-from sloshtray.sim.measured_trace import load_trace
+from sloshtray.sim.measured_trace import MeasuredTrace, load_trace
 from sloshtray.sim.replay import replay
 from sloshtray.sim.time_alignment import align
 from sloshtray.sim.trace_comparison import compare
@@ -68,13 +69,13 @@ def test_smallest_peaks_agree_within_the_linear_bound(model, stokes, stem, ratio
     """On the two smallest-peak traces (18.1 and 18.5 mm), the linear prediction's peak lies within the
     band measured for it and the NRMSE during the motion stays below the bound.
 
-    Measured with this model: TRD_3D 3 s, peak ratio 0.93, NRMSE 0.63; Tilt_LE 20°, ratio 1.29, NRMSE
-    0.54. The bands leave about ±0.1 for numerical changes and no more. The agreement cannot be
+    Measured with this model: TRD_3D 3 s, peak ratio 0.93, NRMSE 0.63; Tilt_LE 20°, ratio 1.33, NRMSE
+    0.50. The bands leave about ±0.1 for numerical changes and no more. The agreement cannot be
     tighter: at η/R ≈ 0.4 the wave is already nonlinear (steepened crests, swirl under the yaw), the
     measured height is a triangulated 'top of the liquid' with ~1 mm noise and a bias below 5 mm
     (data README, caveat 3), and the trajectory is a plan, not a measurement. A sign error in the
-    tilt or a swapped axis moves the ratio far out of the band (checked: flipping the roll sign
-    gives a Tilt_LE ratio of ~0.55).
+    roll moves the Tilt_LE ratio out of its band (checked: flipping the roll sign gives 1.88 and an
+    NRMSE of 0.90).
     """
     _, c = comparison_of(model, stokes, stem)
     ratio = c.peak_predicted / c.peak_measured
@@ -183,3 +184,56 @@ def test_closed_form_model_matches_identified_frequencies(model):
     """The FE-identified preset's first mode equals the closed form to 1e-4 (same cylinder)."""
     analytic = cylinder_model(R, H, 3)
     assert model.natural_frequencies[0] == pytest.approx(analytic.natural_frequencies[0], rel=1e-4)
+
+
+def synthetic_trace(acceleration_xy, roll, pitch, yaw, duration=12.0, dt=2e-3):
+    """A commanded motion built in code: smooth horizontal acceleration profile (2,) [m/s²] times a
+    0→1→0 bump over 6 s, with roll/pitch/yaw [rad] given as functions of that bump."""
+    t = np.arange(0.0, duration, dt)
+    tau = np.clip((t - 1.0) / 6.0, 0.0, 1.0)
+    bump = np.sin(np.pi * tau) ** 4  # smooth, slow against the 0.33 s slosh period
+    acc = bump[:, None] * np.asarray(acceleration_xy)[None, :]
+    vel = np.cumsum(acc, axis=0) * dt
+    pos = np.cumsum(vel, axis=0) * dt
+    position = np.column_stack([pos, np.zeros_like(t)])
+    rotation = Rotation.from_euler("xyz", np.column_stack([roll(bump), pitch(bump), yaw(tau)]))
+    return MeasuredTrace("synthetic", t, position, rotation.as_quat())
+
+
+@pytest.fixture(scope="module")
+def closed_form():
+    return cylinder_model(R, H, 3)
+
+
+def test_quasi_static_motions_give_the_level_surface(closed_form):
+    """Slow motions (independent of the model's dynamics): the surface stays level in the world.
+
+    - A slow horizontal acceleration a along a diagonal: the wall height is R |a|/g (2-D pendulums
+      give the same answer in every direction).
+    - The same acceleration with the container tilted so that its axis follows the specific force
+      (a waiter's tray, roll ψ = −atan(a_y/g), pitch φ = atan(a_x/g)): the liquid is at rest in the
+      container, height ≈ 0. This fixes the signs of tilt against translation in x and in y.
+    - A slow tilt alone of 20° about x: the level surface seen from the container, R tan 20°.
+    - A yaw of 900° about the axis: nothing (an inviscid liquid does not follow it).
+    """
+    g, a = closed_form.g, np.array([0.6, -0.8])
+    zero = lambda s: 0.0 * s  # noqa: E731
+    tilted = synthetic_trace(
+        a,
+        roll=lambda s: -np.arctan(a[1] * s / g),
+        pitch=lambda s: np.arctan(a[0] * s / g),
+        yaw=zero,
+    )
+    cases = {
+        "translation": (synthetic_trace(a, zero, zero, zero), R * np.linalg.norm(a) / g),
+        "tray": (tilted, 0.0),
+        "tilt": (
+            synthetic_trace([0.0, 0.0], lambda s: np.radians(20) * s, zero, zero),
+            R * np.tan(np.radians(20)),
+        ),
+        "yaw": (synthetic_trace([0.0, 0.0], zero, zero, lambda s: np.radians(900) * s), 0.0),
+    }
+    for name, (motion, expected) in cases.items():
+        prediction = replay(closed_form, motion, 0.0, [0.05, 0.05, 0.05], hold=0.0)
+        mid = np.argmin(np.abs(prediction.t - 4.0))  # the bump's top: quasi-static
+        assert prediction.height[mid] == pytest.approx(expected, abs=0.03 * R * 0.1), name
