@@ -94,6 +94,7 @@ def _plan_from_design(
     step = duration / max(1, round(duration * sample_rate))
     end = round(duration / step)
     t = np.arange(end + round(hold / step) + 1) * step
+    t[end] = duration  # exactly, so that the polynomial sees τ = 1 at the end sample
     move = motion(model, plan_design, t, distance, duration)
     pivot_height = plan_design.pivot_height
     origin_acceleration = move.pivot[2] - pivot_height * move.pitch[2]
