@@ -24,8 +24,10 @@ from .container import Container
 from .errors import InputError, SloshtrayError
 from .gmsh_session import gmsh_model
 
-# Default element size as a fraction of the container's characteristic length (H2 tunes these).
-MESH_SIZE_FRACTION: dict[str, float] = {"meridian": 0.08, "volume": 0.2}
+# Default element size as a fraction of the container's characteristic length, tuned on the FE model:
+# meridian 0.01 gives the 30 lowest sloshing frequencies converged to 1e-5 (P2 error ~h^4); volume 0.073
+# gives about the paper's 3-D resolution (~3000 P2 nodes for the Martini half model).
+MESH_SIZE_FRACTION: dict[str, float] = {"meridian": 0.01, "volume": 0.073}
 
 _TRIANGLE6, _TETRA10 = 9, 11
 # gmsh numbers the last two edges of a 10-node tetrahedron (2-3, 1-3) the other way round from
