@@ -19,6 +19,8 @@ COMMAND_MODULES: tuple[str, ...] = (
     "sloshtray.identification.identify_command",
     "sloshtray.sim.replay_command",
     "sloshtray.control.validate_command",
+    "sloshtray.sim.episode_command",
+    "sloshtray.sim.sweep_command",
 )
 
 

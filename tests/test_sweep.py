@@ -1,0 +1,139 @@
+"""Sweeps: every point lands in the CSV once, a crash loses nothing, dask gives the same numbers."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from sloshtray.control.planner import plan_maneuver
+from sloshtray.identification.analytic import cylinder_model
+from sloshtray.identification.errors import InputError
+from sloshtray.identification.model_json import model_to_dict, write_model
+from sloshtray.sim.sweep_grid import parse_number_list, sweep_points
+from sloshtray.sim.sweep_point import SweepOptions, sweep_columns
+from sloshtray.sim.sweep_runner import run_sweep
+from sloshtray.sim.sweep_store import SweepStore, read_rows
+
+MASSES, DURATIONS = [0.1, 0.3, 1.0], [1.2, 1.6, 2.0]
+
+
+@pytest.fixture(scope="module")
+def model():
+    """The analytic model of the `cylinder` preset (R = 40 mm, h = 50 mm), named after it."""
+    analytic = cylinder_model(0.04, 0.05, 3)
+    analytic.container["source"] = "cylinder"
+    return analytic
+
+
+def run_grid(model, path, options=None, points=None, **kwargs):
+    options = options or SweepOptions()
+    points = points or sweep_points(MASSES, DURATIONS, [0.45], [0.234], ["tray"])
+    store = SweepStore(path, sweep_columns(model.n_pendulums, options))
+    return run_sweep(model_to_dict(model), points, store, options, **kwargs)
+
+
+def by_key(rows):
+    keys = [(r["tray_mass"], r["duration"], r["method"]) for r in rows]
+    assert len(keys) == len(set(keys)), "a point was written twice"
+    return dict(zip(keys, rows, strict=True))
+
+
+def test_list_syntax():
+    assert parse_number_list("0.1, 0.3,1", "--tray-mass") == [0.1, 0.3, 1.0]
+    assert parse_number_list("1:2:3", "--duration") == [1.0, 1.5, 2.0]
+    with pytest.raises(InputError, match=r"--duration.*'1:2'"):
+        parse_number_list("1:2", "--duration")
+
+
+def test_plan_only_sweep_writes_one_row_per_point_with_the_planner_numbers(model, tmp_path):
+    computed, skipped = run_grid(model, tmp_path / "s.csv", workers=2)
+    rows = read_rows(tmp_path / "s.csv")
+    assert (computed, skipped, len(rows)) == (9, 0, 9)
+    assert list(rows[0]) == sweep_columns(3, SweepOptions())
+    row = by_key(rows)[("0.3", "1.6", "tray")]
+    plan = plan_maneuver(model, tray_mass=0.3, duration=1.6, sample_rate=500.0)
+    assert float(row["tray_length"]) == plan.tray_length
+    assert float(row["residual_rad_3"]) == plan.summary["residual_rad"][2]
+    assert row["error"] == ""
+
+
+def test_interrupted_sweep_resumes_without_computing_a_point_twice(model, tmp_path):
+    path = tmp_path / "s.csv"
+    written = []
+
+    def crash_after_four(row):
+        written.append(row)
+        if len(written) == 4:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_grid(model, path, on_row=crash_after_four)
+    assert len(read_rows(path)) == 4
+    with path.open("a") as handle:  # a crash in the middle of a write leaves a torn line
+        handle.write("0.3,1.6,0.4")
+    computed, skipped = run_grid(model, path)
+    assert (computed, skipped) == (5, 4)
+    resumed = by_key(read_rows(path))
+    run_grid(model, tmp_path / "whole.csv")
+    assert resumed == by_key(read_rows(tmp_path / "whole.csv"))
+    assert run_grid(model, path) == (0, 9)
+
+
+def test_killed_command_line_sweep_resumes(model, tmp_path):
+    """A real SIGKILL of `sloshtray sweep`, then the same command again: all points, each once."""
+    write_model(model, tmp_path / "model.json")
+    out = tmp_path / "s.csv"
+    command = [
+        sys.executable, "-m", "sloshtray.sim.cli", "sweep", str(tmp_path / "model.json"),
+        "--tray-mass", "0.1:1:6", "--duration", "1.2:2:6", "--workers", "1", "--out", str(out),
+    ]  # fmt: skip
+    process = subprocess.Popen(command, stderr=subprocess.DEVNULL)
+    for _ in range(600):
+        if out.exists() and out.read_text().count("\n") > 5:
+            break
+        try:
+            process.wait(timeout=0.05)
+            break
+        except subprocess.TimeoutExpired:
+            pass
+    process.kill()
+    process.wait()
+    before = out.read_text().count("\n") - 1 if out.exists() else 0
+    result = subprocess.run(command, capture_output=True, text=True, check=True)
+    assert f"{36 - before} computed, {before} already" in result.stderr
+    assert len(by_key(read_rows(out))) == 36
+
+
+def test_dask_local_cluster_gives_identical_numbers(model, tmp_path):
+    from distributed import LocalCluster
+
+    run_grid(model, tmp_path / "local.csv")
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False) as cluster:
+        run_grid(model, tmp_path / "dask.csv", dask_address=cluster)
+    assert by_key(read_rows(tmp_path / "dask.csv")) == by_key(read_rows(tmp_path / "local.csv"))
+
+
+def test_point_without_tray_length_is_recorded_with_its_reason(model, tmp_path):
+    points = sweep_points([1e-5, 0.3], [1.6], [0.45], [0.05], ["tray"])
+    run_grid(model, tmp_path / "s.csv", points=points)
+    rows = by_key(read_rows(tmp_path / "s.csv"))
+    failed, solved = rows[("1e-05", "1.6", "tray")], rows[("0.3", "1.6", "tray")]
+    assert failed["error"].startswith("No tray length") and failed["tray_length"] == ""
+    assert solved["error"] == "" and float(solved["tray_length"]) > 0
+
+
+def test_sim_sweep_records_the_episode_metrics(model, tmp_path):
+    """2 x 2 points through MuJoCo: the episode's slosh agrees with the plan's linear prediction."""
+    options = SweepOptions(sim=True)
+    points = sweep_points([0.3, 1.0], [1.6, 2.0], [0.45], [0.234], ["tray"])
+    run_grid(model, tmp_path / "s.csv", options=options, points=points, workers=2)
+    rows = read_rows(tmp_path / "s.csv")
+    assert len(rows) == 4 and all(r["error"] == "" for r in rows)
+    for row in rows:
+        assert float(row["sim_max_joint_speed_ratio"]) < 1
+        assert float(row["sim_max_tracking_error_mm"]) < 1
+        # MuJoCo's peak elevation during the move is the plan's linear one within 10 %.
+        np.testing.assert_allclose(
+            float(row["sim_peak_elevation_mm"]), float(row["peak_elevation_mm"]), rtol=0.1
+        )
