@@ -19,11 +19,11 @@ from functools import cached_property
 import numpy as np
 import numpy.typing as npt
 from scipy.sparse import csr_matrix
-from skfem import Basis, ElementTriP2, FacetBasis, Functional, MeshTri
+from skfem import Basis, ElementTriP2, Functional, MeshTri
 
 from . import fe_forms
 from .errors import InputError
-from .fe_boundaries import LiquidBoundaries
+from .fe_boundaries import LiquidBoundaries, facet_basis
 from .fe_surface_probe import free_surface_probe
 
 _QUADRATURE_ORDER = 6  # P2 on curved cells and the 1/r term need more than the default
@@ -55,10 +55,8 @@ class MeridianForms:
             raise InputError(f"meridian mesh reaches r = {mesh.p[0].min():.6g} m < 0.")
         boundaries = LiquidBoundaries.of_mesh(mesh, cut_axis=0)
         basis = Basis(mesh, ElementTriP2(), intorder=_QUADRATURE_ORDER)
-        surface = FacetBasis(
-            mesh, basis.elem, facets=boundaries.free_surface, intorder=_QUADRATURE_ORDER
-        )
-        wall = FacetBasis(mesh, basis.elem, facets=boundaries.wall, intorder=_QUADRATURE_ORDER)
+        surface = facet_basis(mesh, basis.elem, boundaries.free_surface, intorder=_QUADRATURE_ORDER)
+        wall = facet_basis(mesh, basis.elem, boundaries.wall, intorder=_QUADRATURE_ORDER)
         return cls(
             basis=basis,
             boundaries=boundaries,

@@ -7,9 +7,10 @@ r = 0, the symmetry plane of a half model is y = 0; every other boundary facet i
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
-from skfem import Mesh
+from skfem import Element, FacetBasis, Mesh
 
 from .errors import InputError
 
@@ -52,3 +53,20 @@ class LiquidBoundaries:
             wall=facets[~on_surface & ~on_cut],
             cut=facets[on_cut],
         )
+
+
+def facet_basis(mesh: Mesh, element: Element, facets: np.ndarray, **kwargs: Any) -> FacetBasis:
+    """``FacetBasis`` on ``facets``; a curved element too distorted for it becomes an InputError.
+
+    scikit-fem locates facet quadrature points in curved (isoparametric) elements by Newton
+    iterations, which fail on strongly curved coarse elements (e.g. a coarse mesh of a bowl's bottom).
+    """
+    try:
+        return FacetBasis(mesh, element, facets=facets, **kwargs)
+    except Exception as exc:
+        if "Newton iteration" not in str(exc):
+            raise
+        raise InputError(
+            "the mesh is too coarse for the curved wall (a curved P2 element is too distorted to "
+            "integrate over its faces); use a smaller mesh_size."
+        ) from exc

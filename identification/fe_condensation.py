@@ -20,6 +20,7 @@ import numpy.typing as npt
 import scipy.linalg
 from scipy.sparse import csc_matrix, csr_matrix
 from scipy.sparse.linalg import splu
+from threadpoolctl import threadpool_limits
 
 _ZERO_EIGENVALUE = (
     1e-9  # relative to the largest: the constant-pressure mode of an unconstrained model
@@ -43,12 +44,18 @@ class SurfaceCondensation:
         surface = np.asarray(surface)
         interior = np.setdiff1d(np.arange(K.shape[0]), surface)
         K = csr_matrix(K)
-        K_II_lu = splu(csc_matrix(K[interior][:, interior]))
-        K_SI = K[surface][:, interior].tocsr()
-        coupling = K_II_lu.solve(K_SI.T.toarray())
-        schur = K[surface][:, surface].toarray() - K_SI @ coupling
-        M_SS = csr_matrix(M_s)[surface][:, surface].toarray()
-        eigenvalues, modes = scipy.linalg.eigh(0.5 * (schur + schur.T), 0.5 * (M_SS + M_SS.T))
+        # The dense blocks are small: extra BLAS threads only contend (4x slower on a busy 2-core machine).
+        with threadpool_limits(limits=1, user_api="blas"):
+            K_II_lu = splu(
+                csc_matrix(K[interior][:, interior]),
+                permc_spec="MMD_AT_PLUS_A",
+                options={"SymmetricMode": True},
+            )
+            K_SI = K[surface][:, interior].tocsr()
+            coupling = K_II_lu.solve(K_SI.T.toarray())
+            schur = K[surface][:, surface].toarray() - K_SI @ coupling
+            M_SS = csr_matrix(M_s)[surface][:, surface].toarray()
+            eigenvalues, modes = scipy.linalg.eigh(0.5 * (schur + schur.T), 0.5 * (M_SS + M_SS.T))
         return cls(interior, surface, K_SI, K_II_lu, eigenvalues, modes)
 
     @property

@@ -16,6 +16,7 @@ so the two discretisations are interchangeable.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Any, Protocol
@@ -150,6 +151,25 @@ def check_model_kind(model: str) -> str:
     return model
 
 
+def axisymmetric_orders(
+    container: Container, mesh_size: float | None = None
+) -> Callable[[int], FEModel]:
+    """Mesh and assemble the meridian section once; the result builds the FE model of any order m ≥ 0."""
+    forms = MeridianForms.of_mesh(meridian_mesh(container, mesh_size))
+
+    def of_order(azimuthal_order: int) -> FEModel:
+        return FEModel(
+            forms.for_order(azimuthal_order),
+            kind="axisymmetric",
+            density=container.density,
+            g=container.g,
+            container=container,
+            azimuthal_order=int(azimuthal_order),
+        )
+
+    return of_order
+
+
 def build_fe_model(
     container: Container,
     model: str = "axisymmetric",
@@ -166,15 +186,7 @@ def build_fe_model(
     """
     check_model_kind(model)
     if model == "axisymmetric":
-        forms = MeridianForms.of_mesh(meridian_mesh(container, mesh_size))
-        return FEModel(
-            forms.for_order(azimuthal_order),
-            kind=model,
-            density=container.density,
-            g=container.g,
-            container=container,
-            azimuthal_order=int(azimuthal_order),
-        )
+        return axisymmetric_orders(container, mesh_size)(azimuthal_order)
     half = bool(half) and container.kind != "mesh"
     discretisation = VolumeDiscretisation.of_mesh(volume_mesh(container, mesh_size, half), half)
     return FEModel(

@@ -14,11 +14,11 @@ from functools import cached_property
 import numpy as np
 import numpy.typing as npt
 from scipy.sparse import csr_matrix
-from skfem import Basis, ElementTetP2, FacetBasis, Functional, MeshTet
+from skfem import Basis, ElementTetP2, Functional, MeshTet
 
 from . import fe_forms
 from .errors import InputError
-from .fe_boundaries import LiquidBoundaries
+from .fe_boundaries import LiquidBoundaries, facet_basis
 from .fe_surface_probe import free_surface_probe
 
 _QUADRATURE_ORDER = 4
@@ -52,10 +52,8 @@ class VolumeDiscretisation:
             )
         boundaries = LiquidBoundaries.of_mesh(mesh, cut_axis=1 if half else None)
         basis = Basis(mesh, ElementTetP2(), intorder=_QUADRATURE_ORDER)
-        surface = FacetBasis(
-            mesh, basis.elem, facets=boundaries.free_surface, intorder=_QUADRATURE_ORDER
-        )
-        wall = FacetBasis(mesh, basis.elem, facets=boundaries.wall, intorder=_QUADRATURE_ORDER)
+        surface = facet_basis(mesh, basis.elem, boundaries.free_surface, intorder=_QUADRATURE_ORDER)
+        wall = facet_basis(mesh, basis.elem, boundaries.wall, intorder=_QUADRATURE_ORDER)
         scale = 2.0 if half else 1.0
         return cls(
             basis=basis,

@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from sloshtray.identification.errors import InputError
 
 COMMAND_MODULES: tuple[str, ...] = (
+    "sloshtray.identification.modes_command",
     "sloshtray.control.plan_command",
     "sloshtray.identification.identify_command",
     "sloshtray.sim.replay_command",
