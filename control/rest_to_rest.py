@@ -10,7 +10,7 @@ from math import comb, factorial
 
 import numpy as np
 import numpy.typing as npt
-from numpy.polynomial import polynomial as P
+from scipy.special import betainc
 
 
 def transition_coefficients(zero_derivatives: int) -> np.ndarray:
@@ -22,24 +22,38 @@ def transition_coefficients(zero_derivatives: int) -> np.ndarray:
     return coefficients * factorial(2 * r + 1) / factorial(r) ** 2
 
 
+def _bump_derivative(tau: np.ndarray, r: int, m: int) -> np.ndarray:
+    """d^m/dτ^m [τ^r (1 − τ)^r] by Leibniz's rule, a sum of bounded products (no large cancelling
+    power-series coefficients, which cost digits in the high derivatives the flat output needs)."""
+    total = np.zeros_like(tau)
+    for j in range(max(0, m - r), min(m, r) + 1):
+        i = m - j  # j derivatives on τ^r, i on (1 − τ)^r
+        left = factorial(r) / factorial(r - j) * tau ** (r - j)
+        right = (-1) ** i * factorial(r) / factorial(r - i) * (1 - tau) ** (r - i)
+        total += comb(m, j) * left * right
+    return total
+
+
 def transition(t: npt.ArrayLike, duration: float, zero_derivatives: int, orders: int) -> np.ndarray:
     """s and its time derivatives d^k s/dt^k, k = 0..orders−1, at t [s]: (orders, T) [1/s^k].
 
     Before t = 0 the value is 0, after t = duration it is 1; derivatives vanish outside the move.
     The derivatives above r jump at the ends: at t = 0 and t = duration they take their values inside
-    the move (the one-sided limits), the ones up to r are exactly zero there.
+    the move (the one-sided limits), the ones up to r are exactly zero there. s = I_τ(r+1, r+1) and
+    s^(k) = (2r+1)!/(r!)² d^(k−1)/dτ^(k−1) [τ^r (1 − τ)^r] / T^k.
     """
+    r = zero_derivatives
     t = np.asarray(t, dtype=float)
     tau = t / duration
     interior = (tau > 0) & (tau < 1)
     closed = (tau >= 0) & (tau <= 1)
-    coefficients = transition_coefficients(zero_derivatives)
     out = np.zeros((orders, t.size))
-    for k in range(orders):
-        inside = closed if k > zero_derivatives else interior
-        out[k, inside] = P.polyval(tau[inside], coefficients) / duration**k
-        coefficients = P.polyder(coefficients)
+    out[0, interior] = betainc(r + 1, r + 1, tau[interior])
     out[0, tau >= 1] = 1.0
+    scale = factorial(2 * r + 1) / factorial(r) ** 2
+    for k in range(1, orders):
+        inside = closed if k > r else interior
+        out[k, inside] = scale * _bump_derivative(tau[inside], r, k - 1) / duration**k
     return out
 
 

@@ -84,7 +84,10 @@ def state_space(
     M[..., 1, 1] += tray_mass * levers**2
     K[..., 1, 1] += tray_mass * g * levers
     rhs = np.concatenate([K[..., 1:, 1:], M[..., 1:, :1]], axis=-1)
-    solve = np.linalg.solve(M[..., 1:, 1:], rhs)
+    # Symmetric diagonal scaling first: the pendulum entries m_i l_i² span many decades.
+    d = 1.0 / np.sqrt(np.diagonal(M[..., 1:, 1:], axis1=-2, axis2=-1))
+    scaled = d[..., :, None] * M[..., 1:, 1:] * d[..., None, :]
+    solve = d[..., :, None] * np.linalg.solve(scaled, d[..., :, None] * rhs)
     A = np.zeros((*levers.shape, 2 * n, 2 * n))
     A[..., :n, n:] = np.eye(n)
     A[..., n + 1 :, 1:n] = -solve[..., :-1]

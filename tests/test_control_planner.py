@@ -4,6 +4,9 @@ References: the closed-form cylinder model (Abramson), DESIGN.md's reference-pla
 check (an independent exact discretisation), and the paper's limits (Sect. 4.2: L_T → L_1 + l_1).
 """
 
+from fractions import Fraction
+from math import comb, factorial
+
 import numpy as np
 import pytest
 from scipy.integrate import quad
@@ -142,6 +145,25 @@ def test_rest_to_rest_polynomial():
     s = transition(np.array([0.0, 0.5, 1.0]), 1.0, 6, 8)
     assert s[0].tolist() == [0.0, 0.5, 1.0]
     assert np.all(s[1:7, [0, 2]] == 0) and np.all(s[7, [0, 2]] != 0)
+    # Against exact rational arithmetic on the power series (29), for r = 10 (order 21) up to k = 13.
+    r, taus = 10, [Fraction(1, 7), Fraction(1, 2), Fraction(5, 6), Fraction(99, 100)]
+    exact = [Fraction(0)] * (r + 1) + [
+        Fraction(comb(r, j) * (-1) ** j * factorial(2 * r + 1), (r + j + 1) * factorial(r) ** 2)
+        for j in range(r + 1)
+    ]
+    values = transition(np.array([float(x) for x in taus]) * 2.0, 2.0, r, 14)
+    for k in range(14):
+        reference = np.array([float(sum(c * x**i for i, c in enumerate(exact))) for x in taus])
+        assert np.allclose(
+            values[k] * 2.0**k, reference, rtol=0, atol=1e-13 * np.abs(reference).max()
+        )
+        exact = [c * i for i, c in enumerate(exact)][1:]
+
+
+def test_all_controller_modes_come_to_rest_for_n_prime_equal_n():
+    five = cylinder_model(R, H, 5)
+    residual = _residual(plan_maneuver(five, control_modes=5))
+    assert residual.max() < 1e-9  # order-25 polynomial: needs the cancellation-free evaluation
 
 
 def test_container_pose_follows_the_pendulum_kinematics(plans):
