@@ -45,34 +45,32 @@ class FrequencyGrid:
 
 
 def default_fmax_hz(
-    peaks_hz: npt.ArrayLike, n_pendulums: int, margin: float = DEFAULT_MARGIN
+    peaks_hz: npt.ArrayLike, top_mode_hz: float, margin: float = DEFAULT_MARGIN
 ) -> float:
-    """A little above the N-th excitable mode, and at most halfway to the next one [Hz]."""
-    peaks = np.sort(np.asarray(peaks_hz, dtype=float))
-    if peaks.size < n_pendulums:
-        raise InputError(
-            f"Only {peaks.size} excitable modes were found, fewer than the {n_pendulums} pendulums asked for."
-        )
-    fmax = peaks[n_pendulums - 1] * (1 + margin)
-    if peaks.size > n_pendulums:
-        fmax = min(fmax, 0.5 * (peaks[n_pendulums - 1] + peaks[n_pendulums]))
+    """A little above the N-th pendulum mode ``top_mode_hz``, at most halfway to the next peak [Hz]."""
+    peaks = np.asarray(peaks_hz, dtype=float)
+    fmax = top_mode_hz * (1 + margin)
+    above = peaks[peaks > top_mode_hz * (1 + 1e-9)]
+    if above.size:
+        fmax = min(fmax, 0.5 * (top_mode_hz + float(above.min())))
     return float(fmax)
 
 
 def automatic_grid(
     peaks_hz: npt.ArrayLike,
-    n_pendulums: int,
+    top_mode_hz: float,
     fmax_hz: float | None = None,
     count: int = DEFAULT_COUNT,
     band: float = DEFAULT_BAND,
 ) -> FrequencyGrid:
     """Points evenly spaced in f² on (0, fmax], without the bands |f − f_i| < band·f_i.
 
-    ``peaks_hz`` are the excitable (sway/pitch) mode frequencies, at least the first N.
+    ``peaks_hz`` are the frequencies of every mode that sway or pitch excites (the undamped peaks),
+    ``top_mode_hz`` that of the N-th pendulum's mode (the default fmax lies a little above it).
     """
     peaks = np.sort(np.asarray(peaks_hz, dtype=float))
     if fmax_hz is None:
-        fmax_hz = default_fmax_hz(peaks, n_pendulums)
+        fmax_hz = default_fmax_hz(peaks, top_mode_hz)
     elif not np.isfinite(fmax_hz) or fmax_hz <= 0:
         raise InputError(
             f"The frequency of interest --fmax must be a positive number, not {fmax_hz!r}."

@@ -130,11 +130,14 @@ def identify(
     n_pendulums: int = 3,
     fmax_hz: float | None = None,
     frequencies_hz: npt.ArrayLike | None = None,
-    fe_model: str = "axisymmetric",
+    fe_model: str | None = None,
     mesh_size: float | None = None,
     use_cache: bool = True,
 ) -> IdentificationResult:
-    """Identify the N-pendulum model of a container (preset name, TOML path or Container)."""
+    """Identify the N-pendulum model of a container (preset name, TOML path or Container).
+
+    ``fe_model``: "axisymmetric" or "3d"; default axisymmetric where the container is, else 3d.
+    """
     if not isinstance(n_pendulums, int) or n_pendulums < 1:
         raise InputError(
             f"The number of pendulums must be a positive whole number, not {n_pendulums!r}."
@@ -147,7 +150,7 @@ def identify(
         frequencies_hz=None
         if frequencies_hz is None
         else tuple(float(f) for f in np.ravel(frequencies_hz)),
-        fe_model=fe_model,
+        fe_model=fe_model or ("axisymmetric" if container.kind == "axisymmetric" else "3d"),
         mesh_size=mesh_size,
     )
     cache = IdentificationCache()
@@ -173,23 +176,30 @@ def _identify(
 ) -> IdentificationResult:
     n = settings.n_pendulums
     fe = build_fe_model(container, model=settings.fe_model, mesh_size=settings.mesh_size)
-    frequencies, modal_masses, modal_hinges = modal_pendulums(fe)
-    excitable = modal_masses > EXCITABLE_FRACTION * container.liquid_mass
-    peaks = frequencies[excitable]
-    if peaks.size < n:
+    modal = modal_pendulums(fe)
+    sway_excited = modal.masses > EXCITABLE_FRACTION * container.liquid_mass
+    # the transfer functions peak at every mode sway or pitch excites; pendulums need sway
+    excitable = sway_excited | (
+        modal.pitch_inertias > EXCITABLE_FRACTION * container.liquid_mass * scales.length**2
+    )
+    if np.count_nonzero(sway_excited) < n:
         raise InputError(
-            f"The container has only {peaks.size} excitable modes among the {frequencies.size} "
-            f"computed, fewer than the {n} pendulums asked for."
+            f"Sway excites only {np.count_nonzero(sway_excited)} of the {excitable.size} FE modes "
+            f"computed, fewer than the {n} pendulums asked for; ask for at most "
+            f"{np.count_nonzero(sway_excited)}."
         )
+    frequencies = modal.frequencies_hz
+    peaks = frequencies[excitable]
+    pendulum_frequencies = frequencies[sway_excited][:n]
     if settings.frequencies_hz is not None:
         grid = user_grid(settings.frequencies_hz, peaks)
     else:
-        grid = automatic_grid(peaks, n, fmax_hz=settings.fmax_hz)
+        grid = automatic_grid(peaks, pendulum_frequencies[-1], fmax_hz=settings.fmax_hz)
     data = _fe_data(fe, grid, pivot_height, frequencies, excitable)
-    lengths = pendulum_lengths(2 * np.pi * peaks[:n], container.g)
+    lengths = pendulum_lengths(2 * np.pi * pendulum_frequencies, container.g)
     modal_start = modal_theta(
-        modal_masses[excitable][:n],
-        modal_hinges[excitable][:n],
+        modal.masses[sway_excited][:n],
+        modal.hinge_depths[sway_excited][:n],
         lengths,
         container.liquid_mass,
         container.centre_of_mass_depth,

@@ -56,8 +56,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--model",
         choices=MODEL_KINDS,
-        default="axisymmetric",
-        help="FE discretisation (axisymmetric)",
+        help="FE discretisation (axisymmetric for an axisymmetric container, else 3d)",
     )
     parser.add_argument("--mesh-size", type=_positive_float, metavar="M", help="FE mesh size [m]")
     parser.add_argument("--out", metavar="FILE", help="write the model JSON here")
@@ -78,7 +77,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("Give either --fmax or --frequencies, not both.")
     start = time.perf_counter()
     with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
+        warnings.simplefilter("always", UserWarning)  # ours: identifiability, reciprocity
         result = identify(
             args.container,
             n_pendulums=args.pendulums,

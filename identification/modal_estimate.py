@@ -16,16 +16,29 @@ the liquid's; its inertia is left at zero.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .fe_model import FEModel
 
 
-def modal_pendulums(fe: FEModel) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Frequencies [Hz], masses m_n [kg] and hinge depths L_n [m] of all non-zero FE modes.
+@dataclass(frozen=True)
+class ModalPendulums:
+    """Per non-zero FE mode (ascending): frequency, modal mass, hinge depth, modal pitch inertia.
 
-    Modes that sway does not excite have m_n at round-off and a meaningless L_n (NaN where φ_n·b = 0).
+    A mode that sway does not excite has its mass at round-off and a meaningless hinge depth (NaN
+    or huge); ``pitch_inertias`` = ρ(φ_n·t)²/λ_n [kg m²] tells whether pitch excites it.
     """
+
+    frequencies_hz: np.ndarray
+    masses: np.ndarray  # [kg]
+    hinge_depths: np.ndarray  # [m]
+    pitch_inertias: np.ndarray  # [kg m²], about the free-surface centre
+
+
+def modal_pendulums(fe: FEModel) -> ModalPendulums:
+    """The modal route for every non-zero mode of an FE model."""
     condensation = fe.condensation
     keep = ~condensation.zero_modes
     eigenvalues = condensation.eigenvalues[keep]
@@ -34,8 +47,12 @@ def modal_pendulums(fe: FEModel) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     force, torque = participation[:, 0], participation[:, 1]
     with np.errstate(divide="ignore", invalid="ignore"):
         hinge_depths = -torque / force
-    frequencies_hz = np.sqrt(fe.g * eigenvalues) / (2 * np.pi)
-    return frequencies_hz, fe.density * force**2 / eigenvalues, hinge_depths
+    return ModalPendulums(
+        frequencies_hz=np.sqrt(fe.g * eigenvalues) / (2 * np.pi),
+        masses=fe.density * force**2 / eigenvalues,
+        hinge_depths=hinge_depths,
+        pitch_inertias=fe.density * torque**2 / eigenvalues,
+    )
 
 
 def modal_theta(

@@ -36,7 +36,9 @@ def test_harmonic_pendulum_angles_solve_equation_8c(pivot_height):
 def test_elevation_output_of_three_modes_reproduces_twelve_within_5_percent():
     truth = cylinder_model(R, H, 12)
     model = replace(cylinder_model(R, H, 3), elevation=None)
-    grid = automatic_grid(truth.natural_frequencies / (2 * np.pi), 3)
+    grid = automatic_grid(
+        truth.natural_frequencies / (2 * np.pi), truth.natural_frequencies[2] / (2 * np.pi)
+    )
     eta_sway, eta_pitch = elevation_response(truth, grid.omega, -H)
     fit = fit_elevation_output(
         model, grid.omega, -H, truth.elevation.points, eta_sway, eta_pitch, R

@@ -43,7 +43,9 @@ def scales(truth):
 
 @pytest.fixture(scope="module")
 def grid(truth):
-    return automatic_grid(truth.natural_frequencies / (2 * np.pi), 3)
+    return automatic_grid(
+        truth.natural_frequencies / (2 * np.pi), truth.natural_frequencies[2] / (2 * np.pi)
+    )
 
 
 def test_pendulum_lengths_invert_the_natural_frequencies(truth):
@@ -106,7 +108,8 @@ def test_full_grid_determines_all_parameters_and_mode_3_is_the_weakest(truth, sc
 
 
 def test_low_frequency_grid_is_flagged(truth, scales):
-    low = automatic_grid(truth.natural_frequencies / (2 * np.pi), 3, fmax_hz=1.5)
+    peaks = truth.natural_frequencies / (2 * np.pi)
+    low = automatic_grid(peaks, peaks[2], fmax_hz=1.5)
     data = model_transfer_data(truth, low.omega, PIVOT)
     fit = fit_pendulum_model(data, truth.lengths, scales, truth.density)
     with pytest.warns(IdentifiabilityWarning, match="smallest normalised singular value"):
