@@ -13,15 +13,6 @@ import numpy.typing as npt
 from scipy.special import betainc
 
 
-def transition_coefficients(zero_derivatives: int) -> np.ndarray:
-    """Power-series coefficients of s(τ) = (2r+1)!/(r!)² ∫_0^τ (σ(1 − σ))^r dσ, r = zero_derivatives."""
-    r = zero_derivatives
-    coefficients = np.zeros(2 * r + 2)
-    for j in range(r + 1):
-        coefficients[r + j + 1] = comb(r, j) * (-1) ** j / (r + j + 1)
-    return coefficients * factorial(2 * r + 1) / factorial(r) ** 2
-
-
 def _bump_derivative(tau: np.ndarray, r: int, m: int) -> np.ndarray:
     """d^m/dτ^m [τ^r (1 − τ)^r] by Leibniz's rule, a sum of bounded products (no large cancelling
     power-series coefficients, which cost digits in the high derivatives the flat output needs)."""

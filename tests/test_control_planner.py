@@ -13,7 +13,7 @@ from scipy.integrate import quad
 from scipy.special import j1, jnp_zeros
 
 from sloshtray.control.planner import fastest_duration, plan_maneuver
-from sloshtray.control.rest_to_rest import transition, transition_coefficients
+from sloshtray.control.rest_to_rest import transition
 from sloshtray.control.tray_system import tray_system
 from sloshtray.control.tray_tuning import tune_tray_length
 from sloshtray.identification.analytic import cylinder_model
@@ -140,8 +140,9 @@ def test_heavy_tray_collocates_with_the_first_pendulum(model):
 
 
 def test_rest_to_rest_polynomial():
-    coefficients = transition_coefficients(6)
-    assert coefficients.size == 14  # order 13 = 4N' + 5 for N' = 2
+    inside = transition(np.linspace(0.1, 0.9, 5), 1.0, 6, 15)
+    assert np.ptp(inside[13]) < 1e-6 * abs(inside[13, 0]) and np.abs(inside[14]).max() == 0
+    # ... order 13 = 4N' + 5 for N' = 2: the 13th derivative is constant, the 14th zero.
     s = transition(np.array([0.0, 0.5, 1.0]), 1.0, 6, 8)
     assert s[0].tolist() == [0.0, 0.5, 1.0]
     assert np.all(s[1:7, [0, 2]] == 0) and np.all(s[7, [0, 2]] != 0)
