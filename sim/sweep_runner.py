@@ -11,6 +11,7 @@ from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Any
 
+from threadpoolctl import threadpool_limits
 from tqdm import tqdm
 
 from .sweep_grid import SweepPoint
@@ -18,14 +19,21 @@ from .sweep_point import SweepOptions, evaluate_point
 from .sweep_store import SweepStore
 
 
+def _single_threaded() -> None:
+    """Worker initialiser: the sweep is parallel over points, so each process uses one BLAS thread
+    (threaded BLAS on the planner's small matrices is 100x slower on a loaded machine)."""
+    threadpool_limits(limits=1)
+
+
 def _local_results(
     model_record: dict[str, Any], points: list[SweepPoint], options: SweepOptions, workers: int
 ) -> Iterator[dict[str, Any]]:
     if workers == 1:
-        for point in points:
-            yield evaluate_point(model_record, point, options)
+        with threadpool_limits(limits=1):
+            for point in points:
+                yield evaluate_point(model_record, point, options)
         return
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    with ProcessPoolExecutor(max_workers=workers, initializer=_single_threaded) as pool:
         futures = [pool.submit(evaluate_point, model_record, p, options) for p in points]
         try:
             for future in as_completed(futures):
@@ -43,6 +51,7 @@ def _dask_results(
     from distributed import as_completed as dask_as_completed
 
     with Client(address) as client:
+        client.run(_single_threaded)
         record = client.scatter(model_record, broadcast=True)
         futures = [client.submit(evaluate_point, record, p, options, pure=False) for p in points]
         for future in dask_as_completed(futures):

@@ -1,0 +1,50 @@
+"""Benchmark: sweep points per second, plan-only and with MuJoCo episodes, on 1 and 2 workers.
+
+Run: python tests/benchmarks/bench_sweep.py   (not collected by pytest)
+Goal (issue 7): plan-only ≥ 50 points/s per core; --sim limited by the episode's real-time factor,
+with parallel efficiency above 80 %.
+"""
+
+import tempfile
+import time
+from pathlib import Path
+
+from sloshtray.identification.analytic import cylinder_model
+from sloshtray.identification.model_json import model_to_dict
+from sloshtray.sim.sweep_grid import sweep_points
+from sloshtray.sim.sweep_point import SweepOptions, sweep_columns
+from sloshtray.sim.sweep_runner import run_sweep
+from sloshtray.sim.sweep_store import SweepStore
+
+
+def points_per_second(
+    options: SweepOptions, masses: list[float], durations: list[float], workers: int
+) -> float:
+    model = cylinder_model(0.04, 0.05, 3)
+    model.container["source"] = "cylinder"
+    points = sweep_points(masses, durations, [0.45], [0.234], ["tray"])
+    with tempfile.TemporaryDirectory() as folder:
+        store = SweepStore(Path(folder) / "s.csv", sweep_columns(3, options))
+        start = time.perf_counter()
+        run_sweep(model_to_dict(model), points, store, options, workers=workers, progress=False)
+        return len(points) / (time.perf_counter() - start)
+
+
+def main() -> None:
+    plan_masses = [0.1 + 0.1 * k for k in range(20)]
+    plan_durations = [1.2 + 0.05 * k for k in range(10)]
+    sim_masses, sim_durations = [0.3, 0.6, 1.0, 2.0], [1.6, 2.0]
+    for label, options, masses, durations in (
+        ("plan-only", SweepOptions(), plan_masses, plan_durations),
+        ("--sim", SweepOptions(sim=True), sim_masses, sim_durations),
+    ):
+        one = points_per_second(options, masses, durations, 1)
+        two = points_per_second(options, masses, durations, 2)
+        print(
+            f"{label:>9}: {one:8.2f} points/s on 1 worker, {two:8.2f} on 2 "
+            f"(speed-up {two / one:.2f}, parallel efficiency {two / one / 2:.0%})"
+        )
+
+
+if __name__ == "__main__":
+    main()
