@@ -12,6 +12,8 @@ import importlib
 import sys
 from collections.abc import Sequence
 
+from threadpoolctl import threadpool_limits
+
 from sloshtray.identification.errors import InputError
 
 COMMAND_MODULES: tuple[str, ...] = (
@@ -48,7 +50,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         parser.print_help()
         return 0
     try:
-        return int(args.run(args) or 0)
+        # All dense algebra here is small (planner, condensed FE, IK): one BLAS thread is fastest,
+        # and threads fighting over two cores made a 4x4 expm 100x slower.
+        with threadpool_limits(limits=1, user_api="blas"):
+            return int(args.run(args) or 0)
     except InputError as exc:
         print(f"sloshtray {args.command}: error: {exc}", file=sys.stderr)
         return 2
