@@ -2,3 +2,26 @@
 
 Imports the pendulum model from ``sloshtray.identification``; knows nothing of ``sim``.
 """
+
+from .flat_output import FlatOutput, flat_output
+from .maneuvers import METHODS
+from .pendulum_response import pendulum_response
+from .planner import Plan, fastest_duration, plan_maneuver
+from .trajectory import Trajectory
+from .tray_system import TraySystem, tray_system
+from .tray_tuning import TrayTuning, tune_tray_length
+
+__all__ = [
+    "METHODS",
+    "FlatOutput",
+    "Plan",
+    "Trajectory",
+    "TraySystem",
+    "TrayTuning",
+    "fastest_duration",
+    "flat_output",
+    "pendulum_response",
+    "plan_maneuver",
+    "tray_system",
+    "tune_tray_length",
+]

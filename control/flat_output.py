@@ -3,6 +3,8 @@
 Numerics: time is scaled by a mean modal frequency ω̄ (τ = ω̄ t, velocities divided by ω̄) before the
 controllability matrix is decomposed by an SVD; its left singular vectors are the orthonormal bases
 T_c, T_c̄ of the controllable and uncontrollable subspaces. Everything is then mapped back to SI units.
+The flat output is unique only up to adding the uncontrollable coordinate (here it is set to zero);
+the trajectory is the same either way.
 """
 
 from __future__ import annotations
