@@ -17,6 +17,7 @@ from typing import Any
 import mujoco
 import numpy as np
 import numpy.typing as npt
+from mujoco import rollout
 
 from sloshtray.control.trajectory import Trajectory
 from sloshtray.identification.errors import InputError
@@ -163,6 +164,12 @@ def run_episode(
     return EpisodeResult(record, traces, joints, scene, bodies, timings)
 
 
+def _sensor_columns(physics, element) -> slice:
+    """The columns of one sensor in ``sensordata``."""
+    sensor = physics.bind(element)
+    return slice(int(sensor.adr), int(sensor.adr) + int(sensor.dim))
+
+
 def _simulate(
     scene: Scene,
     joints: JointTrajectory,
@@ -174,82 +181,60 @@ def _simulate(
 ) -> tuple[EpisodeTraces, BodySamples | None, float]:
     """Step the physics through the joint trajectory and sample everything at every physics step.
 
-    Row k holds the state at t_k: positions and speeds read before ``mj_step``, the quantities that
-    ``mj_step`` computes from that state (site poses, sensors, actuator forces) read after it.
+    The servo references are known before the run (open loop: the IK samples interpolated to the
+    physics times, with velocity feed-forward), so MuJoCo's ``rollout`` steps the whole episode in C.
+    Row k of every trace is the state at t_k and what MuJoCo computes from it (sensors).
     """
     physics, part = scene.physics, scene.part
     m, d = physics.model.ptr, physics.data.ptr
-    robot = physics.bind(scene.joints)
-    hinges_y, hinges_x = physics.bind(part.hinges_y), physics.bind(part.hinges_x)
-    q_adr, v_adr = robot.qposadr, robot.dofadr
-    y_adr, yv_adr, x_adr = hinges_y.qposadr, hinges_y.dofadr, hinges_x.qposadr
-    site = physics.bind(part.container_frame).element_id
-    sensors = [physics.bind(s) for s in (part.force_sensor, part.torque_sensor)]
-    sensor_slices = [slice(int(s.adr), int(s.adr) + int(s.dim)) for s in sensors]
-    actuators = physics.bind(scene.actuators)
-    actuator_ids = actuators.element_id
+    actuator_ids = physics.bind(scene.actuators).element_id
     kp, kv = servo_gains(m, actuator_ids)
-    force_limit = np.abs(m.actuator_forcerange[actuator_ids]).max(axis=1)
-
     steps = (joints.t.size - 1) * substeps
     rows = steps + 1
-    h = m.opt.timestep
-    t = h * np.arange(rows)
-    q_ref = np.column_stack([np.interp(t, joints.t, joints.q[:, j]) for j in range(6)])
-    qd_ref = np.column_stack([np.interp(t, joints.t, joints.qd[:, j]) for j in range(6)])
-    ctrl = feedforward_ctrl(kp, kv, q_ref, qd_ref)
-    n = part.model.n_pendulums
-    pose_every = max(1, round(1.0 / (pose_rate * h))) if pose_rate > 0 else 0
-    out = {
-        "q": np.empty((rows, 6)),
-        "qd": np.empty((rows, 6)),
-        "phi": np.empty((rows, n)),
-        "phid": np.empty((rows, n)),
-        "lateral": np.empty((rows, n)),
-        "position": np.empty((rows, 3)),
-        "rotation": np.empty((rows, 3, 3)),
-        "sensors": [np.empty((rows, 3)) for _ in sensor_slices],
-    }
-    qpos_samples = []
-    peak_force = np.zeros(6)
-    for k in range(rows):
-        out["q"][k] = d.qpos[q_adr]
-        out["qd"][k] = d.qvel[v_adr]
-        out["phi"][k] = d.qpos[y_adr]
-        out["phid"][k] = d.qvel[yv_adr]
-        out["lateral"][k] = d.qpos[x_adr]
-        if pose_every and k % pose_every == 0:
-            qpos_samples.append((t[k], d.qpos.copy()))
-        d.ctrl[actuator_ids] = ctrl[k]
-        if k < steps:
-            mujoco.mj_step(m, d)
-        else:
-            mujoco.mj_forward(m, d)
-        out["position"][k] = d.site_xpos[site]
-        out["rotation"][k] = d.site_xmat[site].reshape(3, 3)
-        for store, where in zip(out["sensors"], sensor_slices, strict=True):
-            store[k] = d.sensordata[where]
-        np.maximum(peak_force, np.abs(d.actuator_force[actuator_ids]), out=peak_force)
-    force, torque = out["sensors"]
-    rotation = out["rotation"]
+    t = m.opt.timestep * np.arange(rows)
+    q_ref = _resample(joints.t, joints.q, t)
+    control = np.zeros((rows, m.nu))
+    control[:, actuator_ids] = feedforward_ctrl(kp, kv, q_ref, _resample(joints.t, joints.qd, t))
+
+    state_spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    initial = np.empty(mujoco.mj_stateSize(m, state_spec))
+    mujoco.mj_getState(m, d, initial, state_spec)
+    with rollout.Rollout(nthread=0) as runner:
+        states, sensordata = runner.rollout(m, d, initial, control[None])
+    # state[k] is the state after step k; sensordata[k] was computed from the state before it.
+    states = np.vstack([initial[None], states[0, :-1]])
+    sensordata = sensordata[0]
+    qpos, qvel = states[:, 1 : 1 + m.nq], states[:, 1 + m.nq : 1 + m.nq + m.nv]
+
+    def column(element: object) -> np.ndarray:
+        return sensordata[:, _sensor_columns(physics, element)]
+
+    robot = physics.bind(scene.joints)
+    hinges_y, hinges_x = physics.bind(part.hinges_y), physics.bind(part.hinges_x)
+    rotation = np.empty((rows, 3, 3))
+    for k, quaternion in enumerate(column(part.orientation_sensor)):
+        mujoco.mju_quat2Mat(rotation[k].reshape(9), quaternion)
+    torques = np.column_stack([column(sensor)[:, 0] for sensor in scene.torque_sensors])
+    force_limit = np.abs(m.actuator_forcerange[actuator_ids]).max(axis=1)
     traces = EpisodeTraces(
         t=t,
         direction=np.asarray(direction, dtype=float),
-        container_position=out["position"],
+        container_position=column(part.position_sensor),
         container_rotation=rotation,
         target_position=_resample(joints.t, target_positions, t),
         target_rotation=_resample_rotations(joints.t, target_rotations, t),
-        pendulum_angles=out["phi"],
-        pendulum_rates=out["phid"],
-        lateral_angles=out["lateral"],
-        joint_positions=out["q"],
-        joint_velocities=out["qd"],
+        pendulum_angles=qpos[:, hinges_y.qposadr],
+        pendulum_rates=qvel[:, hinges_y.dofadr],
+        lateral_angles=qpos[:, hinges_x.qposadr],
+        joint_positions=qpos[:, robot.qposadr],
+        joint_velocities=qvel[:, robot.dofadr],
         joint_commands=q_ref,
-        liquid_force=-np.einsum("tij,tj->ti", rotation, force),
-        liquid_torque=-np.einsum("tij,tj->ti", rotation, torque),
+        liquid_force=-np.einsum("tij,tj->ti", rotation, column(part.force_sensor)),
+        liquid_torque=-np.einsum("tij,tj->ti", rotation, column(part.torque_sensor)),
     )
-    bodies = _body_poses(m, qpos_samples) if qpos_samples else None
-    return traces, bodies, float((peak_force / force_limit).max())
+    every = max(1, round(1.0 / (pose_rate * m.opt.timestep))) if pose_rate > 0 else 0
+    bodies = _body_poses(m, t[::every], qpos[::every]) if every else None
+    return traces, bodies, float((np.abs(torques).max(axis=0) / force_limit).max())
 
 
 def _resample(t_in: np.ndarray, values: np.ndarray, t_out: np.ndarray) -> np.ndarray:
@@ -264,20 +249,15 @@ def _resample_rotations(t_in: np.ndarray, rotations: np.ndarray, t_out: np.ndarr
     return u @ vt
 
 
-def _body_poses(m: mujoco.MjModel, samples: list[tuple[float, np.ndarray]]) -> BodySamples:
+def _body_poses(m: mujoco.MjModel, t: np.ndarray, qpos: np.ndarray) -> BodySamples:
     """World poses of every body with visual geoms at the sampled joint states (forward kinematics)."""
     data = mujoco.MjData(m)
     bodies = sorted({int(b) for b in m.geom_bodyid if b > 0})
-    positions = np.empty((len(samples), len(bodies), 3))
-    quaternions = np.empty((len(samples), len(bodies), 4))
-    for k, (_, qpos) in enumerate(samples):
-        data.qpos[:] = qpos
+    positions = np.empty((t.size, len(bodies), 3))
+    quaternions = np.empty((t.size, len(bodies), 4))
+    for k, row in enumerate(qpos):
+        data.qpos[:] = row
         mujoco.mj_kinematics(m, data)
         positions[k] = data.xpos[bodies]
         quaternions[k] = data.xquat[bodies]
-    return BodySamples(
-        t=np.array([s[0] for s in samples]),
-        bodies=bodies,
-        positions=positions,
-        quaternions=quaternions,
-    )
+    return BodySamples(t=t, bodies=bodies, positions=positions, quaternions=quaternions)

@@ -49,7 +49,9 @@ def _floats(text: str) -> list[float]:
     try:
         return [float(v) for v in text.split(",")]
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {text!r}") from None
+        raise argparse.ArgumentTypeError(
+            f"expected comma-separated numbers, got {text!r}"
+        ) from None
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -78,7 +80,9 @@ def run(args: argparse.Namespace) -> int:
     model = load_model(args.model)
     container = load_container(container_spec(args.model, model.container))
     if container.kind != "axisymmetric":
-        raise InputError(f"episode needs an axisymmetric glass; {container.name!r} is {container.kind}")
+        raise InputError(
+            f"episode needs an axisymmetric glass; {container.name!r} is {container.kind}"
+        )
     placement = TaskPlacement.from_options(args.start, args.direction, args.distance)
     plan = plan_maneuver(
         model,
@@ -106,7 +110,7 @@ def run(args: argparse.Namespace) -> int:
         model,
         plan.trajectory,
         placement,
-        container.rim_profile(),
+        container.rim_profile(per_piece=4),
         tray_mass=args.tray_mass,
         distance=args.distance,
         options=options,
@@ -126,7 +130,11 @@ def run(args: argparse.Namespace) -> int:
         value = record[key]
         text = value if isinstance(value, str) else f"{value:.4g} {unit}".rstrip()
         print(f"{label:<32} {text}")
-    print(f"{'residual amplitude per pendulum':<32} " + ", ".join(f"{v:.3g}" for v in record["residual_rad"]) + " rad")
+    print(
+        f"{'residual amplitude per pendulum':<32} "
+        + ", ".join(f"{v:.3g}" for v in record["residual_rad"])
+        + " rad"
+    )
     if args.json:
         with atomic_output(args.json) as handle:
             json.dump(record, handle, indent=2)

@@ -62,12 +62,18 @@ class EpisodeTraces:
     def origin_acceleration_along(self) -> np.ndarray:
         """ẍ_O [m/s²]: acceleration of the container origin along the container's own x axis.
 
-        This is the input of (8c) that stays right at a finite pitch: written in the container frame,
-        a pendulum feels the origin acceleration along the tilted x axis (a horizontal component
-        would add ẍ(1 − cos φ), which at the tray's pitch is as large as what the tray cancels).
+        With ``pitch_gravity`` this is the input of (8c) that stays right at a finite pitch: in the
+        container frame a pendulum feels the specific force ẍ_O − g sin φ along the tilted x axis.
+        The horizontal component and g φ instead would add ẍ(1 − cos φ) and g(φ − sin φ), which at
+        the tray's pitch (0.2 rad) are as large as what the tray cancels in mode 1.
         """
         acceleration = second_difference(self.container_position, self.t)
         return np.einsum("ti,ti->t", acceleration, self.container_rotation[:, :, 0])
+
+    @property
+    def pitch_gravity(self) -> np.ndarray:
+        """sin φ: the share of gravity along the container's x axis per g, the "φ" of g φ in (8c)."""
+        return np.sin(self.pitch)
 
     @property
     def pitch_acceleration(self) -> np.ndarray:
@@ -101,7 +107,7 @@ def surface_elevation(model: PendulumModel, traces: EpisodeTraces) -> np.ndarray
     if model.elevation is None:
         raise ValueError("the pendulum model has no surface-elevation output")
     return model.elevation.evaluate(
-        traces.pendulum_angles, traces.pitch, traces.origin_acceleration_along, model.g
+        traces.pendulum_angles, traces.pitch_gravity, traces.origin_acceleration_along, model.g
     )
 
 
@@ -116,7 +122,7 @@ def linear_prediction(
         model,
         traces.t,
         traces.origin_acceleration_along,
-        traces.pitch,
+        traces.pitch_gravity,
         traces.pitch_acceleration,
         damping_ratios=damping_ratios,
         initial=np.column_stack([traces.pendulum_angles[0], traces.pendulum_rates[0]]),

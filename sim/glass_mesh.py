@@ -25,6 +25,13 @@ class GlassMesh:
     vertices: np.ndarray
     faces: np.ndarray
 
+    def to_msh(self) -> bytes:
+        """MuJoCo's binary .msh: int32 counts (vertices, normals, texcoords, faces), float32 vertices,
+        int32 faces. Binary keeps the compiled scene fast to build (no text round trip)."""
+        header = np.array([len(self.vertices), 0, 0, len(self.faces)], dtype=np.int32)
+        body = self.vertices.astype(np.float32).tobytes() + self.faces.astype(np.int32).tobytes()
+        return header.tobytes() + body
+
     @property
     def volume(self) -> float:
         """Enclosed volume [m^3] by the divergence theorem (positive for outward faces)."""
@@ -108,12 +115,17 @@ def glass_mesh(inner: npt.ArrayLike, thickness: float, segments: int = 48) -> Gl
             vertices.append(ring)
             index.append(count + np.arange(segments))
             count += segments
-    faces: list[list[int]] = []
-    for a, b in itertools.pairwise(index):
-        for k in range(segments):
-            k1 = (k + 1) % segments
-            quad = (a[k], a[k1], b[k1], b[k])
-            for tri in ((quad[0], quad[2], quad[1]), (quad[0], quad[3], quad[2])):
-                if len(set(tri)) == 3:
-                    faces.append(list(tri))
-    return GlassMesh(vertices=np.vstack(vertices), faces=np.array(faces, dtype=int))
+    k = np.arange(segments)
+    quads = [
+        np.column_stack([a, a[(k + 1) % segments], b[(k + 1) % segments], b])
+        for a, b in itertools.pairwise(index)
+    ]
+    quad = np.vstack(quads)
+    triangles = np.vstack([quad[:, [0, 2, 1]], quad[:, [0, 3, 2]]])
+    # A ring on the axis collapses its quads to triangles: drop the degenerate halves.
+    distinct = (
+        (triangles[:, 0] != triangles[:, 1])
+        & (triangles[:, 1] != triangles[:, 2])
+        & (triangles[:, 0] != triangles[:, 2])
+    )
+    return GlassMesh(vertices=np.vstack(vertices), faces=triangles[distinct])

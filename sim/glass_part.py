@@ -11,7 +11,7 @@ normal, turned by Rx(π) so that the glass stands upright under a flange that po
 - ``liquid``: welded to the glass; its inertial is the frozen mass m0 at depth L0 with inertia I0
   about the pitch and roll axes (paper Fig. 2; the liquid does not turn with a yaw, so no inertia
   about the axis); its site ``liquid_frame`` carries the force and torque sensors that measure what
-  the container exerts on the whole liquid.
+  the container exerts on the whole liquid. Sensors on ``container_frame`` give its pose.
 - ``pendulum_i``: hinged at depth L_i on the axis by two hinges, about y (the paper's φ_i, same sign
   as eq. (6)) and about x, with a point mass m_i a rod length l_i below the pivot. The rod is massless,
   nothing collides, and each hinge has viscous damping 2 ζ_i m_i l_i² ω_i so that mode i decays with
@@ -114,6 +114,8 @@ class GlassPart:
     container_frame: mjcf.Element
     force_sensor: mjcf.Element  # force of the container on the liquid, liquid_frame axes [N]
     torque_sensor: mjcf.Element  # its torque about the container origin [N m]
+    position_sensor: mjcf.Element  # container origin in the world [m]
+    orientation_sensor: mjcf.Element  # container frame → world, quaternion (w, x, y, z)
 
     @property
     def tool_position(self) -> np.ndarray:
@@ -182,13 +184,7 @@ def build_glass_part(
         "body", name="glass", pos=(0.0, 0.0, options.flange_offset), quat=FLANGE_TO_CONTAINER_QUAT
     )
     wall = glass_mesh(profile, options.wall_thickness, options.segments)
-    root.asset.add(
-        "mesh",
-        name="bowl",
-        vertex=wall.vertices.ravel(),
-        face=wall.faces.ravel(),
-        inertia="exact",
-    )
+    root.asset.add("mesh", name="bowl", file=mjcf.Asset(wall.to_msh(), ".msh"), inertia="exact")
     glass_style = {"rgba": (0.75, 0.85, 0.95, 0.35), "contype": 0, "conaffinity": 0}
     glass_density = options.glass_density
     glass.add("geom", name="bowl", type="mesh", mesh="bowl", density=glass_density, **glass_style)
@@ -269,6 +265,9 @@ def build_glass_part(
 
     force = root.sensor.add("force", name="liquid_force", site=liquid_frame)
     torque = root.sensor.add("torque", name="liquid_torque", site=liquid_frame)
+    frame = {"objtype": "site", "objname": container_frame}
+    position = root.sensor.add("framepos", name="container_position", **frame)
+    orientation = root.sensor.add("framequat", name="container_orientation", **frame)
     return GlassPart(
         mjcf_model=root,
         model=model,
@@ -281,4 +280,6 @@ def build_glass_part(
         container_frame=container_frame,
         force_sensor=force,
         torque_sensor=torque,
+        position_sensor=position,
+        orientation_sensor=orientation,
     )

@@ -59,7 +59,9 @@ def episode_blueprint() -> rrb.Blueprint:
     )
 
 
-def _series(rec: rr.RecordingStream, entity: str, name: str, t: np.ndarray, values: np.ndarray) -> None:
+def _series(
+    rec: rr.RecordingStream, entity: str, name: str, t: np.ndarray, values: np.ndarray
+) -> None:
     rec.log(entity, rr.SeriesLines(names=name), static=True)
     rec.send_columns(
         entity,
@@ -94,7 +96,9 @@ def log_episode(
     )
     t = traces.t
     for k, name in enumerate(joint_names):
-        _series(rec, f"/joints/commanded/{name}", f"{name} commanded", t, traces.joint_commands[:, k])
+        _series(
+            rec, f"/joints/commanded/{name}", f"{name} commanded", t, traces.joint_commands[:, k]
+        )
         _series(rec, f"/joints/actual/{name}", f"{name} actual", t, traces.joint_positions[:, k])
     for i in range(traces.pendulum_angles.shape[1]):
         _series(rec, f"/slosh/phi_{i + 1}", f"φ_{i + 1} [rad]", t, traces.pendulum_angles[:, i])

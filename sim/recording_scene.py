@@ -93,8 +93,20 @@ def log_body_poses(
     quaternions: np.ndarray,
     timeline: str,
 ) -> None:
-    """World poses of the bodies over time: positions (T, B, 3), quaternions (T, B, 4) (w, x, y, z)."""
+    """World poses of the bodies over time: positions (T, B, 3), quaternions (T, B, 4) (w, x, y, z).
+
+    A body welded to the world (base, table) gets one static pose instead of a column.
+    """
     for column, body in enumerate(bodies):
+        if model.body_weldid[body] == 0:
+            rec.log(
+                body_entity(model, body),
+                rr.Transform3D(
+                    translation=positions[0, column], quaternion=xyzw(quaternions[0, column])
+                ),
+                static=True,
+            )
+            continue
         rec.send_columns(
             body_entity(model, body),
             indexes=[rr.TimeColumn(timeline, duration=t)],

@@ -26,6 +26,7 @@ class Scene:
     part: GlassPart
     joints: list[mjcf.Element]
     actuators: list[mjcf.Element]
+    torque_sensors: list[mjcf.Element]  # actuator force of each servo [N m]
 
     def set_joint_positions(self, q: np.ndarray) -> None:
         """Put the robot at joints q (6,) [rad] at rest, servos holding there, the liquid at rest."""
@@ -47,11 +48,17 @@ def build_scene(part: GlassPart, physics_rate: float) -> Scene:
     scene.option.timestep = 1.0 / physics_rate
     scene.option.gravity = (0.0, 0.0, -part.model.g)
     scene.find("site", ATTACHMENT_SITE).attach(part.mjcf_model)
+    actuators = [scene.find("actuator", name) for name in ACTUATOR_NAMES]
+    torque_sensors = [
+        scene.sensor.add("actuatorfrc", name=f"{name}_torque", actuator=actuator)
+        for name, actuator in zip(ACTUATOR_NAMES, actuators, strict=True)
+    ]
     physics = mjcf.Physics.from_mjcf_model(scene)
     return Scene(
         mjcf_model=scene,
         physics=physics,
         part=part,
         joints=[scene.find("joint", name) for name in JOINT_NAMES],
-        actuators=[scene.find("actuator", name) for name in ACTUATOR_NAMES],
+        actuators=actuators,
+        torque_sensors=torque_sensors,
     )

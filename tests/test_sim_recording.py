@@ -1,0 +1,113 @@
+"""The user's main job, end to end: ``sloshtray episode martini --rrd FILE --json FILE``.
+
+The .rrd is read back with rerun's own reader (``rerun.chunk.RrdReader``) and checked with the
+``rerun rrd verify`` command that ships with rerun-sdk: entities, time line and sample counts.
+"""
+
+from __future__ import annotations
+
+import collections
+import json
+import shutil
+import subprocess
+
+import pytest
+import rerun as rr
+
+from sloshtray.identification.model_source import load_model
+from sloshtray.sim.cli import main
+from sloshtray.sim.ur3e_kinematics import JOINT_NAMES
+
+PHYSICS_RATE = 1000.0
+POSE_RATE = 50.0
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    """One CLI run of the default task on the Martini glass with both outputs."""
+    folder = tmp_path_factory.mktemp("episode")
+    rrd, record = folder / "martini.rrd", folder / "martini.json"
+    status = main(["episode", "martini", "--rrd", str(rrd), "--json", str(record)])
+    return status, rrd, json.loads(record.read_text())
+
+
+@pytest.fixture(scope="module")
+def chunks(run):
+    _, rrd, _ = run
+    reader = rr.chunk.RrdReader(rrd)
+    rows: collections.Counter[str] = collections.Counter()
+    static: set[str] = set()
+    timelines: set[str] = set()
+    for chunk in reader.stream():
+        if chunk.is_static:
+            static.add(chunk.entity_path)
+        else:
+            rows[chunk.entity_path] += chunk.num_rows
+            timelines.update(chunk.timeline_names)
+    return reader, rows, static, timelines
+
+
+def test_command_succeeds_and_writes_the_flat_record(run):
+    status, rrd, record = run
+    assert status == 0 and rrd.stat().st_size > 0
+    for key in (
+        "residual_elevation_mm",
+        "peak_elevation_mm",
+        "residual_rad",
+        "peak_rad",
+        "max_pitch",
+        "max_tracking_error_mm",
+        "max_orientation_error_mrad",
+        "max_joint_speed_ratio",
+        "duration",
+        "distance",
+        "tray_mass",
+        "method",
+        "sim_seconds",
+        "wall_seconds",
+        "real_time_factor",
+        "embedding_rms",
+    ):
+        assert key in record, key
+    assert (record["method"], record["distance"], record["duration"]) == ("tray", 0.45, 1.6)
+    assert all(not isinstance(v, dict) for v in record.values())
+    assert not list(rrd.parent.glob("*.part*")), "a temporary file was left behind"
+
+
+def test_every_trace_has_one_sample_per_physics_step(run, chunks):
+    _, _, record = run
+    _, rows, _, timelines = chunks
+    samples = round(record["sim_seconds"] * PHYSICS_RATE) + 1
+    expected = [
+        f"/joints/{kind}/{name}" for kind in ("commanded", "actual") for name in JOINT_NAMES
+    ]
+    n = load_model("martini").n_pendulums
+    expected += [f"/slosh/phi_{i}" for i in range(1, n + 1)]
+    expected += ["/slosh/elevation/0", "/slosh/elevation/1"]
+    expected += [f"/forces/{kind}/{axis}" for kind in ("force", "torque") for axis in "xyz"]
+    expected += ["/tracking/position_mm", "/tracking/orientation_mrad"]
+    for entity in expected:
+        assert rows[entity] == samples, entity
+    assert timelines == {"time"}
+
+
+def test_the_3d_scene_has_robot_glass_pendulums_and_paths(run, chunks):
+    _, _, record = run
+    reader, rows, static, _ = chunks
+    poses = round(record["sim_seconds"] * POSE_RATE) + 1
+    moving = ["shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link", "wrist_2_link"]
+    moving += ["wrist_3_link", "glass-glass"]
+    moving += [f"glass-pendulum_{i}" for i in (1, 2, 3)]
+    for body in moving:
+        assert abs(rows[f"/world/bodies/{body}"] - poses) <= 1, body
+    assert "/world/bodies/base" in static  # welded to the world: one static pose
+    assert {"/world/paths/planned", "/world/paths/actual"} <= static
+    assert any(path.startswith("/world/bodies/glass-glass/geom_") for path in static)
+    assert len(reader.blueprints()) == 1
+
+
+@pytest.mark.skipif(shutil.which("rerun") is None, reason="the rerun CLI is not on PATH")
+def test_rerun_verifies_the_file(run):
+    _, rrd, _ = run
+    result = subprocess.run(["rerun", "rrd", "verify", str(rrd)], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
