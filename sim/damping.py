@@ -6,7 +6,7 @@ Decay fit. After the motion the liquid sloshes freely; the first mode dominates.
     h(t) = c + e^{−στ}(a cos ω_d τ + b sin ω_d τ) + e^{−2στ}(a₂ cos 2ω_d τ + b₂ sin 2ω_d τ),  τ = t − t₀,
 
 the second harmonic absorbing the skewed crest/trough shape of the measured wave (data README,
-caveat 3). ω_d is searched within ±25 % of a guess (the model's first mode), which keeps the m = 2 line
+caveat 3). ω_d is searched within ±15 % of a guess (the model's first mode), which keeps the m = 2 line
 near 3.9 Hz that weak tilt residuals show out of the fit. ζ = σ/ω_n with ω_n = √(ω_d² + σ²).
 
 Stokes estimate. With a clean free surface the energy of a mode is lost in the laminar (Stokes)
@@ -35,7 +35,8 @@ from sloshtray.identification.analytic import bessel_roots, cylinder_frequencies
 from sloshtray.identification.pendulum_model import DEFAULT_GRAVITY
 
 WATER_KINEMATIC_VISCOSITY = 1.0e-6  # [m²/s] μ = 1.0 mPa s at ρ ≈ 1000 kg/m³ (the data's assumption)
-FREQUENCY_BAND = 0.25  # ± relative search band of ω_d around the guess
+FREQUENCY_BAND = 0.15  # ± relative search band of ω_d around the guess
+EDGE_MARGIN = 0.005  # a fit this close (relative) to the band's edge found no line in the band
 MIN_DECAY_PERIODS = 8  # a decay window shorter than this many periods is not fitted
 
 
@@ -80,7 +81,11 @@ def _spectral_peak(t: np.ndarray, h: np.ndarray, low: float, high: float) -> flo
 
 
 def fit_decay(t: npt.ArrayLike, h: npt.ArrayLike, omega_guess: float) -> DecayFit | None:
-    """Fit the free decay in (t, h) [s, m] near ``omega_guess`` [rad/s]; None if the record is short."""
+    """Fit the free decay in (t, h) [s, m] near ``omega_guess`` [rad/s].
+
+    None when the record is shorter than MIN_DECAY_PERIODS periods or the fit runs to the edge of the
+    search band (no first-mode line there, e.g. a residual dominated by the m = 2 mode).
+    """
     t, h = np.asarray(t, float), np.asarray(h, float)
     if t.size < 10 or (t[-1] - t[0]) * omega_guess / (2 * np.pi) < MIN_DECAY_PERIODS:
         return None
@@ -95,6 +100,8 @@ def fit_decay(t: npt.ArrayLike, h: npt.ArrayLike, omega_guess: float) -> DecayFi
     start = np.array([_spectral_peak(t, h, low, high), 0.01 * omega_guess])
     result = least_squares(residual, start, bounds=([low, 0.0], [high, 0.5 * omega_guess]))
     omega_d, sigma = (float(v) for v in result.x)
+    if min(omega_d - low, high - omega_d) < EDGE_MARGIN * omega_guess:
+        return None  # the fit ran to the band's edge: no first-mode line in the record
     coefficients, *_ = np.linalg.lstsq(_basis(tau, omega_d, sigma), h, rcond=None)
     return DecayFit(
         omega_d=omega_d,
