@@ -8,6 +8,7 @@ process. Goal (issue 3): under 5 s cold with the axisymmetric model.
 from __future__ import annotations
 
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -24,14 +25,16 @@ def _timed(function, repeat: int = 3) -> float:
     return best
 
 
-def _command(cache: Path) -> float:
+def _command(cache: Path, *arguments: str) -> tuple[float, float]:
+    """Wall time and CPU time (user + system) of one ``sloshtray`` process [s]."""
     sloshtray = Path(sys.executable).with_name("sloshtray")
     env = {**os.environ, "SLOSHTRAY_CACHE_DIR": str(cache)}
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    subprocess.run(
-        [str(sloshtray), "identify", "martini"], env=env, check=True, capture_output=True
-    )
-    return time.perf_counter() - start
+    subprocess.run([str(sloshtray), *arguments], env=env, check=True, capture_output=True)
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
 def main() -> None:
@@ -60,8 +63,9 @@ def main() -> None:
         )
         dofs = result.model.identification["fe"]["dofs"]
     with tempfile.TemporaryDirectory() as tmp:
-        command_cold = _command(Path(tmp))
-        command_cached = _command(Path(tmp))
+        help_only = _command(Path(tmp), "--help")
+        command_cold = _command(Path(tmp), "identify", "martini")
+        command_cached = _command(Path(tmp), "identify", "martini")
     print(f"identify martini, axisymmetric FE ({dofs} DOFs), 3 pendulums")
     print(f"  imports                          {imports:7.3f} s")
     print(f"  first call, cold cache            {first:7.3f} s")
@@ -71,8 +75,16 @@ def main() -> None:
     )
     print(f"    of which SLSQP fit alone        {fit:7.3f} s")
     print(f"    of which identifiability SVD    {svd:7.3f} s")
-    print(f"  command, cold cache               {command_cold:7.3f} s   (goal < 5 s)")
-    print(f"  command, cached                   {command_cached:7.3f} s")
+    print("  whole command (wall / CPU; the CPU figure is what a busy machine does not inflate)")
+    print(f"    sloshtray --help (imports only) {help_only[0]:7.3f} s / {help_only[1]:.3f} s")
+    print(
+        f"    identify martini, cold cache    {command_cold[0]:7.3f} s / {command_cold[1]:.3f} s"
+        "   (goal < 5 s)"
+    )
+    print(
+        f"    identify martini, cached        {command_cached[0]:7.3f} s / {command_cached[1]:.3f} s"
+    )
+    print(f"  load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
 
 
 if __name__ == "__main__":
