@@ -1,7 +1,8 @@
 """A filled container: the liquid body that the FE model meshes, with its volume, mass and centre of mass.
 
 Three kinds (DESIGN.md "Files"): ``axisymmetric`` (a wall profile r(z) revolved about the axis), ``box``
-(a rectangular tank) and ``mesh`` (a closed surface of the liquid body). Everything here is in the
+(a rectangular tank) and ``mesh`` (a closed surface of the liquid body, or a container's inner surface
+cut at a fill level). Everything here is in the
 container frame: z up along the axis, z = 0 at the undisturbed free surface, z = −h at the lowest point.
 Volume and centre of mass come from exactly the geometry that ``meshing`` hands to gmsh.
 """

@@ -17,7 +17,15 @@ from scipy.optimize import brentq
 from .container_profile import Profile
 from .errors import InputError
 from .pendulum_model import DEFAULT_DENSITY, DEFAULT_GRAVITY
-from .surface_mesh import SurfaceMesh
+from .surface_cut import (
+    clip_below,
+    cut_surface,
+    cut_tolerance,
+    oriented_outwards,
+    rim_level,
+    volume_and_moment_below,
+)
+from .surface_mesh import SurfaceMesh, read_triangles
 
 COMMON_FIELDS = ("name", "kind", "density", "g", "mesh_size", "fill_height", "fill_volume")
 KIND_FIELDS = {
@@ -97,20 +105,29 @@ def _box(data: dict[str, Any]) -> dict[str, Any]:
 
 
 def _mesh(data: dict[str, Any], folder: Path, digest: Any) -> dict[str, Any]:
-    for key in ("fill_height", "fill_volume"):
-        if key in data:
-            raise InputError(
-                f"{key} does not apply to a mesh container: its surface is the liquid body, "
-                "filled to its flat top"
-            )
     ref = data.get("mesh")
     if not isinstance(ref, str) or not ref:
-        raise InputError(f"mesh must be the path of a closed surface file, not {ref!r}")
+        raise InputError(f"mesh must be the path of a surface file, not {ref!r}")
     mesh_path = Path(ref) if Path(ref).is_absolute() else folder / ref
     if not mesh_path.is_file():
         raise InputError(f"mesh file {ref!r} does not exist (looked for {str(mesh_path)!r})")
     digest.update(mesh_path.read_bytes())
-    surface = SurfaceMesh.read(mesh_path)
+    points, triangles = read_triangles(mesh_path)
+    if "fill_height" in data or "fill_volume" in data:
+        # the container's inside, cut at the fill level
+        bottom = float(points[:, 2].min())
+        triangles = oriented_outwards(points, triangles, ref)
+
+        def volume(height: float) -> float:
+            if height <= 0:
+                return 0.0
+            level = bottom + height
+            clipped = clip_below(points, triangles, level, cut_tolerance(points))
+            return volume_and_moment_below(*clipped, level)[0]
+
+        height = _fill_height(data, rim_level(points, triangles) - bottom, volume)
+        points, triangles = cut_surface(points, triangles, bottom + height, ref)
+    surface = SurfaceMesh.from_arrays(points, triangles, ref)
     height = surface.top - float(surface.points[:, 2].min())
     return {"fill_height": height, "surface": surface.shifted(-surface.top)}
 

@@ -27,28 +27,13 @@ class SurfaceMesh:
     @classmethod
     def read(cls, path: Path) -> SurfaceMesh:
         """The checked surface in the file ``path``; raises InputError if unreadable, open or bad."""
-        try:
-            with (
-                warnings.catch_warnings()
-            ):  # meshio's STL reader probes binary first and may overflow
-                warnings.simplefilter("ignore", RuntimeWarning)
-                data = meshio.read(path)
-        except Exception as exc:
-            raise InputError(f"mesh: cannot read the surface file {str(path)!r} ({exc})") from None
-        triangles = [block.data for block in data.cells if block.type == "triangle"]
-        if not triangles:
-            raise InputError(f"mesh: the file {str(path)!r} holds no triangles")
-        return cls.from_arrays(data.points, np.vstack(triangles), str(path))
+        return cls.from_arrays(*read_triangles(path), str(path))
 
     @classmethod
     def from_arrays(cls, points: np.ndarray, triangles: np.ndarray, label: str) -> SurfaceMesh:
         """Merge duplicate vertices, check closed and manifold, orient outwards."""
-        points = np.asarray(points, dtype=float)[:, :3]
+        points, triangles = merge_vertices(points, triangles)
         scale = float(np.max(np.ptp(points, axis=0)))
-        keys = np.round(points / (1e-9 * scale)).astype(np.int64)
-        _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-        points = points[first]
-        triangles = inverse.reshape(-1)[np.asarray(triangles)]
         area = 0.5 * np.linalg.norm(_cross(points, triangles), axis=1)
         if np.any(area <= 1e-12 * scale**2):
             raise InputError(f"mesh: the surface {label!r} has degenerate (zero-area) triangles")
@@ -89,6 +74,31 @@ class SurfaceMesh:
                 f"mesh: the surface {label!r} has no flat top at its highest z = {self.top:g} "
                 "to serve as the free surface"
             )
+
+
+def read_triangles(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices (n, 3) and triangles (m, 3) of a surface file, duplicate vertices merged."""
+    try:
+        with warnings.catch_warnings():  # meshio's STL reader probes binary first and may overflow
+            warnings.simplefilter("ignore", RuntimeWarning)
+            data = meshio.read(path)
+    except Exception as exc:
+        raise InputError(f"mesh: cannot read the surface file {str(path)!r} ({exc})") from None
+    triangles = [block.data for block in data.cells if block.type == "triangle"]
+    if not triangles:
+        raise InputError(f"mesh: the file {str(path)!r} holds no triangles")
+    return merge_vertices(data.points, np.vstack(triangles))
+
+
+def merge_vertices(points: np.ndarray, triangles: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The same surface with vertices closer than 1e-9 of its size merged, unused ones dropped."""
+    points = np.asarray(points, dtype=float)[:, :3]
+    scale = float(np.max(np.ptp(points, axis=0)))
+    keys = np.round(points / (1e-9 * scale)).astype(np.int64)
+    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    triangles = inverse.reshape(-1)[np.asarray(triangles)]
+    used, compact = np.unique(triangles, return_inverse=True)  # drop vertices no triangle uses
+    return points[first][used], compact.reshape(triangles.shape)
 
 
 def _cross(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:

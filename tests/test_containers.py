@@ -151,7 +151,6 @@ AXI = 'name = "c"\nkind = "axisymmetric"\n'
             "fill_height",
         ),
         ('name = "c"\nkind = "mesh"\nmesh = "missing.stl"', "mesh"),
-        ('name = "c"\nkind = "mesh"\nmesh = "x.stl"\nfill_height = 0.03', "fill_height"),
         ('name = "c"\nkind = "axisymmetric"\nprofile = [[0, 0]', "TOML"),
     ],
 )
@@ -191,3 +190,66 @@ def test_unknown_preset_lists_the_presets():
     with pytest.raises(InputError, match="martini") as info:
         load_container("margarita")
     assert "margarita" in str(info.value) and "cylinder" in str(info.value)
+
+
+def write_cup(folder: Path, inward: bool = False, segments: int = 48, rings: int = 7) -> float:
+    """An open cylindrical cup (R = 40 mm, 100 mm tall, rim open) as an STL; returns its floor area."""
+    R, H = 0.040, 0.100
+    theta = np.linspace(0, 2 * np.pi, segments, endpoint=False)
+    p = [[0.0, 0.0, 0.0]]
+    p += [[R * np.cos(t), R * np.sin(t), z] for z in np.linspace(0, H, rings) for t in theta]
+    t = [[0, 1 + (i + 1) % segments, 1 + i] for i in range(segments)]
+    for k in range(rings - 1):
+        for i in range(segments):
+            a, b = 1 + k * segments + i, 1 + k * segments + (i + 1) % segments
+            t += [[a, b, b + segments], [a, b + segments, a + segments]]
+    t = np.array(t)[:, ::-1] if inward else np.array(t)
+    meshio.write(folder / "cup.stl", meshio.Mesh(np.array(p), [("triangle", t)]), binary=False)
+    return 0.5 * segments * R**2 * np.sin(2 * np.pi / segments)
+
+
+@pytest.mark.parametrize(
+    ("fill", "inward"),
+    [("fill_height = 0.05", False), ("fill_height = 0.05", True), ("fill_height = 0.042", False)],
+)
+def test_container_surface_cut_at_the_fill_height(tmp_path, fill, inward):
+    """An open cup's inner surface, cut at the fill level and capped: a polygonal prism of liquid."""
+    area = write_cup(tmp_path, inward)
+    c = load_container(
+        write_toml(tmp_path, f'name = "cup"\nkind = "mesh"\nmesh = "cup.stl"\n{fill}\n')
+    )
+    h = float(fill.split("=")[1])
+    assert c.fill_height == pytest.approx(h, rel=1e-12)
+    assert c.volume == pytest.approx(area * h, rel=1e-12)
+    assert c.centre_of_mass_depth == pytest.approx(h / 2, rel=1e-12)
+    assert c.free_surface_size == pytest.approx((0.080, 0.080), rel=1e-3)
+
+
+def test_container_surface_cut_by_fill_volume(tmp_path):
+    area = write_cup(tmp_path)
+    c = load_container(
+        write_toml(tmp_path, 'name = "cup"\nkind = "mesh"\nmesh = "cup.stl"\nfill_volume = 1e-4\n')
+    )
+    assert c.volume == pytest.approx(1e-4, rel=1e-12)
+    assert c.fill_height == pytest.approx(1e-4 / area, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("fill", "message"),
+    [("fill_height = 0.2", "fill_height"), ("fill_volume = 1.0", "fill_volume")],
+)
+def test_container_surface_cut_rejects_overfill(tmp_path, fill, message):
+    write_cup(tmp_path)
+    with pytest.raises(InputError, match=message):
+        load_container(
+            write_toml(tmp_path, f'name = "cup"\nkind = "mesh"\nmesh = "cup.stl"\n{fill}\n')
+        )
+
+
+def test_cut_along_a_flat_face_is_refused(tmp_path):
+    (tmp_path / "box-mesh.stl").write_bytes(asset_path("containers", "box-mesh.stl").read_bytes())
+    toml = 'name = "b"\nkind = "mesh"\nmesh = "box-mesh.stl"\nfill_height = 0.05\n'
+    with pytest.raises(InputError, match="flat face"):
+        load_container(write_toml(tmp_path, toml))
+    half = load_container(write_toml(tmp_path, toml.replace("0.05", "0.02")))
+    assert half.volume == pytest.approx(0.100 * 0.060 * 0.02, rel=1e-12)

@@ -6,6 +6,7 @@ import gmsh
 import numpy as np
 import pytest
 from skfem import Basis, ElementTetP2, ElementTriP2, Functional
+from test_containers import write_cup
 
 from sloshtray.identification.container import load_container
 from sloshtray.identification.errors import InputError
@@ -160,3 +161,16 @@ def test_default_mesh_size_and_bad_requests(tmp_path):
         meridian_mesh(load_container("box"), 0.01)
     with pytest.raises(InputError, match="half"):
         volume_mesh(load_container("box-mesh"), 0.02, half=True)
+
+
+def test_volume_mesh_of_a_cut_container_surface(tmp_path):
+    write_cup(tmp_path)
+    (tmp_path / "c.toml").write_text(
+        'name = "cup"\nkind = "mesh"\nmesh = "cup.stl"\nfill_height = 0.03\n'
+    )
+    c = load_container(tmp_path / "c.toml")
+    mesh = volume_mesh(c, 0.012)
+    assert_tags_complete(mesh, ["free_surface", "wall"])
+    # gmsh remeshes the curved facetted wall on its own reparametrisation: close, not exact
+    assert volume.assemble(tet_basis(mesh)) == pytest.approx(c.volume, rel=5e-4)
+    assert np.allclose(facet_nodes(mesh, "free_surface")[2], 0.0, atol=1e-15)
