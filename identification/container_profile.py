@@ -14,6 +14,7 @@ from math import comb
 
 import numpy as np
 import numpy.typing as npt
+from numpy.polynomial import Polynomial
 from scipy.interpolate import CubicSpline
 from scipy.optimize import brentq
 
@@ -49,11 +50,13 @@ def bezier_split(control: np.ndarray, t: float) -> np.ndarray:
 
 
 def _component_minimum(values: np.ndarray) -> float:
-    """Minimum over t ∈ [0, 1] of a scalar Bézier polynomial with coefficients ``values``."""
-    t = np.linspace(0.0, 1.0, 65)
+    """Exact minimum over t ∈ [0, 1] of the scalar Bézier polynomial with coefficients ``values``."""
     k = len(values) - 1
-    basis = np.array([comb(k, i) * t**i * (1 - t) ** (k - i) for i in range(k + 1)])
-    return float(np.min(basis.T @ values))
+    t = Polynomial([0.0, 1.0])
+    poly = sum(v * comb(k, i) * t**i * (1 - t) ** (k - i) for i, v in enumerate(values))
+    roots = poly.deriv().roots() if k > 1 else np.array([])
+    inner = [r.real for r in roots if abs(r.imag) < 1e-12 and 0.0 < r.real < 1.0]
+    return float(min(poly(x) for x in [0.0, 1.0, *inner]))
 
 
 @dataclass(frozen=True, eq=False)
