@@ -233,7 +233,11 @@ def _identify(
         },
         "grid": grid.to_dict(),
         "objective": fit.objective,
-        "slsqp": {"iterations": fit.iterations, "message": fit.message},
+        "slsqp": {
+            "iterations": fit.iterations,
+            "message": fit.message,
+            "start": "modal estimate" if fit.start else "paper's initial guess",
+        },
         "relative_errors": fit.relative_errors,
         "elevation_relative_errors": elevation.relative_errors,
         **identifiability.to_dict(),

@@ -4,8 +4,9 @@ The lengths come from the FE frequencies, l_i = g/ω_i² (12). The remaining par
 θ = [m0, L0, I0, m_i, L_i] minimise the scaled least-squares objective (14) under m_i ≥ 0, I0 ≥ 0
 and Σ m = ρV (15), with ``scipy.optimize.minimize(method="SLSQP")`` and exact gradients. The
 optimiser works on θ divided by reference magnitudes (liquid mass, a length ℓ, mℓ²) so that all its
-variables are of order one; this changes nothing in the problem. The initial guess is the paper's:
-equal masses that fulfil (15c), L_i = L_0 = I_0 = 0. Deterministic. Pitch the data about a point in
+variables are of order one; this changes nothing in the problem. The initial guess is the paper's
+(equal masses that fulfil (15c), L_i = L_0 = I_0 = 0), plus any further starts the caller gives (the
+pipeline adds the modal estimate); the lowest objective wins. Deterministic. Pitch the data about a point in
 or at the liquid (the paper's bottom point B): s_k assume lever arms of order ℓ, and a pitch point
 far above the surface (L_P ≫ ℓ) makes H_φφ swamp the objective.
 """
@@ -24,9 +25,8 @@ from .parameter_vector import model_from_theta, transfer_jacobian
 from .pendulum_model import PendulumModel
 from .transfer_data import TransferData, TransferScales, model_transfer_data, relative_errors
 
-FTOL = (
-    1e-16  # SLSQP stopping tolerance on the objective (14), which is O(1) or below at the optimum
-)
+# SLSQP stopping tolerance on the objective (14), which is O(1) or below at the optimum
+FTOL = 1e-16
 MAX_ITERATIONS = 1000
 
 
@@ -39,6 +39,7 @@ class PendulumFit:
     relative_errors: dict[str, float]  # max |H_p − H_FE| / max |H_FE| over the fit grid
     iterations: int
     message: str
+    start: int  # which start won: 0 the paper's initial guess, k the caller's k-th
 
 
 def pendulum_lengths(mode_omegas: npt.ArrayLike, g: float) -> np.ndarray:
@@ -94,8 +95,8 @@ def fit_pendulum_model(
         "jac": lambda u: np.isin(np.arange(u.size), mass_entries).astype(float)[None, :],
     }
     bounds = [(0.0, None), (None, None), (0.0, None), *[(0.0, None)] * n, *[(None, None)] * n]
-    result = None
-    for theta0 in [initial_theta(scales.liquid_mass, n), *starts]:
+    result, winner = None, 0
+    for index, theta0 in enumerate([initial_theta(scales.liquid_mass, n), *starts]):
         u0 = _feasible(np.asarray(theta0, dtype=float) / ref, mass_entries)
         trial = minimize(
             objective,
@@ -107,7 +108,7 @@ def fit_pendulum_model(
             options={"ftol": FTOL, "maxiter": MAX_ITERATIONS},
         )
         if np.all(np.isfinite(trial.x)) and (result is None or trial.fun < result.fun):
-            result = trial
+            result, winner = trial, index
     if result is None:
         raise SloshtrayError("The SLSQP fit of the pendulum model failed from every start.")
     theta = result.x * ref
@@ -119,6 +120,7 @@ def fit_pendulum_model(
         relative_errors=relative_errors(fitted, data),
         iterations=int(result.nit),
         message=str(result.message),
+        start=winner,
     )
 
 
