@@ -32,7 +32,10 @@ from .ur3e_kinematics import HOME, JOINT_NAMES
 from .ur3e_servo import feedforward_ctrl, servo_gains
 from .workspace import TaskPlacement
 
-SETTLE_SECONDS = 1.0  # rest before the move: the arm sags under the payload, the pendulums settle
+# Rest before the move: the arm sags under the payload (servo loops settle in ~0.1 s) and the
+# pendulums, critically damped meanwhile, come to rest: (1 + ωt)e^{−ωt} < 1e-3 for ω_1 t ≥ 10.
+SETTLE_MIN_SECONDS = 0.25
+SETTLE_PERIODS = 10.0  # [1/ω_1]
 SETTLE_DAMPING_RATIO = 1.0  # pendulum damping during the settling only
 
 
@@ -105,7 +108,8 @@ def _settle(scene: Scene, q_start: np.ndarray) -> None:
     m, l = part.model.masses, part.model.lengths
     critical = 2 * SETTLE_DAMPING_RATIO * m * l**2 * part.model.natural_frequencies
     hinges.damping = np.concatenate([critical, critical])
-    mujoco.mj_step(physics.model.ptr, physics.data.ptr, round(SETTLE_SECONDS / physics.timestep()))
+    seconds = max(SETTLE_MIN_SECONDS, SETTLE_PERIODS / float(part.model.natural_frequencies.min()))
+    mujoco.mj_step(physics.model.ptr, physics.data.ptr, round(seconds / physics.timestep()))
     hinges.damping = damping
     physics.data.time = 0.0
     mujoco.mj_forward(physics.model.ptr, physics.data.ptr)
@@ -130,6 +134,7 @@ def run_episode(
     dt = float(trajectory.t[1] - trajectory.t[0])
     substeps = steps_per_sample(dt, options.physics_rate)
 
+    build_seconds = time.perf_counter() - wall_start
     ik_start = time.perf_counter()
     positions, rotations = container_targets(trajectory, placement)
     ik_model = build_ik_model(part.tool_position, part.tool_rotation)
@@ -160,7 +165,12 @@ def run_episode(
     record["physics_rate_hz"] = options.physics_rate
     metrics_seconds = time.perf_counter() - metrics_start
     record["physics_real_time_factor"] = record["sim_seconds"] / physics_seconds
-    timings = {"ik": ik_seconds, "physics": physics_seconds, "metrics": metrics_seconds}
+    timings = {
+        "build": build_seconds,
+        "ik": ik_seconds,
+        "physics": physics_seconds,
+        "metrics": metrics_seconds,
+    }
     return EpisodeResult(record, traces, joints, scene, bodies, timings)
 
 
