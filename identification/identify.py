@@ -137,6 +137,8 @@ def identify(
     """Identify the N-pendulum model of a container (preset name, TOML path or Container).
 
     ``fe_model``: "axisymmetric" or "3d"; default axisymmetric where the container is, else 3d.
+    ``frequencies_hz`` replaces the automatic grid, ``fmax_hz`` only moves its upper end.
+    ``use_cache=False`` identifies again (and refreshes the cache entry).
     """
     if not isinstance(n_pendulums, int) or n_pendulums < 1:
         raise InputError(
