@@ -36,6 +36,7 @@ from sloshtray.identification.pendulum_model import DEFAULT_GRAVITY
 
 WATER_KINEMATIC_VISCOSITY = 1.0e-6  # [m²/s] μ = 1.0 mPa s at ρ ≈ 1000 kg/m³ (the data's assumption)
 FREQUENCY_BAND = 0.15  # ± relative search band of ω_d around the guess
+MAX_ZETA = 0.2  # bound of σ/ω in the fit; a sloshing mode is far lighter damped
 EDGE_MARGIN = 0.005  # a fit this close (relative) to the band's edge found no line in the band
 MIN_DECAY_PERIODS = 8  # a decay window shorter than this many periods is not fitted
 
@@ -84,7 +85,7 @@ def fit_decay(t: npt.ArrayLike, h: npt.ArrayLike, omega_guess: float) -> DecayFi
     """Fit the free decay in (t, h) [s, m] near ``omega_guess`` [rad/s].
 
     None when the record is shorter than MIN_DECAY_PERIODS periods or the fit runs to the edge of the
-    search band (no first-mode line there, e.g. a residual dominated by the m = 2 mode).
+    search band or to ζ = MAX_ZETA (no first-mode line there, e.g. an m = 2 residual).
     """
     t, h = np.asarray(t, float), np.asarray(h, float)
     if t.size < 10 or (t[-1] - t[0]) * omega_guess / (2 * np.pi) < MIN_DECAY_PERIODS:
@@ -98,10 +99,11 @@ def fit_decay(t: npt.ArrayLike, h: npt.ArrayLike, omega_guess: float) -> DecayFi
         return basis @ coefficients - h
 
     start = np.array([_spectral_peak(t, h, low, high), 0.01 * omega_guess])
-    result = least_squares(residual, start, bounds=([low, 0.0], [high, 0.5 * omega_guess]))
+    result = least_squares(residual, start, bounds=([low, 0.0], [high, MAX_ZETA * omega_guess]))
     omega_d, sigma = (float(v) for v in result.x)
-    if min(omega_d - low, high - omega_d) < EDGE_MARGIN * omega_guess:
-        return None  # the fit ran to the band's edge: no first-mode line in the record
+    edge = min(omega_d - low, high - omega_d, MAX_ZETA * omega_guess - sigma)
+    if edge < EDGE_MARGIN * omega_guess:
+        return None  # the fit ran to a bound: no lightly damped first-mode line in the record
     coefficients, *_ = np.linalg.lstsq(_basis(tau, omega_d, sigma), h, rcond=None)
     return DecayFit(
         omega_d=omega_d,

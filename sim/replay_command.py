@@ -48,8 +48,8 @@ class Setup:
     source: str
     damping: str
     tracked_point_height: float
-    stokes: np.ndarray
-    analytic: PendulumModel | None  # the closed-form model when ``model`` is identified
+    stokes: np.ndarray | None  # None unless the container is an upright cylinder
+    analytic: PendulumModel | None  # the closed-form model when ``model`` is an identified cylinder
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -112,23 +112,32 @@ def resolve_model(spec: str, n: int, source: str) -> tuple[PendulumModel, str]:
         return analytic_model(spec, n), "analytic"
 
 
-def cylinder_size(model: PendulumModel) -> tuple[float, float]:
-    """Radius (the +x wall point) and fill height [m] of the model's container."""
+def container_size(model: PendulumModel) -> tuple[float, float, bool]:
+    """Radius (the +x wall point) and fill height [m] of the model's container, and whether it is an
+    upright cylinder (its volume is πR²h)."""
     depth = model.container.get("fill_height")
     if depth is None:
         raise InputError("The pendulum model's container has no 'fill_height'.")
-    return wall_point(model)[1], float(depth)
+    radius = wall_point(model)[1]
+    volume = model.container.get("volume")
+    cylinder = volume is not None and abs(volume - np.pi * radius**2 * depth) <= 1e-3 * volume
+    return radius, float(depth), cylinder
 
 
 def damping_ratios(setup: Setup, fitted: float | None) -> np.ndarray:
     """ζ_i for the pendulums from the ``--damping`` choice (``fitted``: mode 1 from the decay)."""
     n = setup.model.n_pendulums
     if setup.damping == "stokes":
+        if setup.stokes is None:
+            raise InputError(
+                f"The Stokes estimate is for an upright cylinder and "
+                f"'{setup.model.container.get('name')}' is not one; give --damping none or ratios."
+            )
         return setup.stokes
     if setup.damping == "none":
         return np.zeros(n)
     if setup.damping == "fitted":
-        zeta = setup.stokes.copy()
+        zeta = np.zeros(n) if setup.stokes is None else setup.stokes.copy()
         if fitted is not None:
             zeta[0] = fitted
         return zeta
@@ -159,7 +168,7 @@ def run_trace(setup: Setup, trace: MeasuredTrace) -> tuple[Replay, TraceComparis
         prediction, comparison = once(setup.model, setup.tracked_point_height, zeta)
     else:
         zeta = first_zeta
-    _, depth = cylinder_size(setup.model)
+    _, depth, _ = container_size(setup.model)
     variants = {
         label: (setup.model, depth * h if h < 0 else h, zeta, True)
         for label, h in SENSITIVITY_HEIGHTS.items()
@@ -184,7 +193,7 @@ def run_trace(setup: Setup, trace: MeasuredTrace) -> tuple[Replay, TraceComparis
 
 def model_record(setup: Setup) -> dict[str, Any]:
     """What the JSON says about the model and the assumptions."""
-    radius, depth = cylinder_size(setup.model)
+    radius, depth, cylinder = container_size(setup.model)
     return {
         "container": setup.model.container.get("name"),
         "source": setup.source,
@@ -193,8 +202,10 @@ def model_record(setup: Setup) -> dict[str, Any]:
         "radius": radius,
         "fill_height": depth,
         "damping": setup.damping,
-        "stokes_damping": setup.stokes.tolist(),
-        "mikishev_dorozhkin_damping": mikishev_dorozhkin_damping(radius, depth, g=setup.model.g),
+        "stokes_damping": None if setup.stokes is None else setup.stokes.tolist(),
+        "mikishev_dorozhkin_damping": (
+            mikishev_dorozhkin_damping(radius, depth, g=setup.model.g) if cylinder else None
+        ),
         "tracked_point_height": setup.tracked_point_height,
         "assumptions": [
             "linear potential theory: the vertical acceleration is neglected (it would modulate g)",
@@ -218,19 +229,19 @@ def run(args: argparse.Namespace) -> int:
     pairs = find_pairs(source) if batch else [(source, Path(args.height) if args.height else None)]
     traces = [load_trace(t, h) for t, h in pairs]  # every file is checked before any work
     model, origin = resolve_model(args.container, args.pendulums, args.model)
-    radius, depth = cylinder_size(model)
+    radius, depth, cylinder = container_size(model)
     setup = Setup(
         model=model,
         source=origin,
         damping=args.damping,
         tracked_point_height=args.tracked_point_height,
-        stokes=stokes_damping(radius, depth, model.n_pendulums, g=model.g),
+        stokes=stokes_damping(radius, depth, model.n_pendulums, g=model.g) if cylinder else None,
         analytic=None,
     )
     damping_ratios(setup, None)  # reject a bad --damping before the work
     if args.damping == "fitted" and not all(t.has_height for t in traces):
         raise InputError("--damping fitted needs a measured height for every trace.")
-    if origin == "identified":
+    if origin == "identified" and cylinder:
         setup = replace(setup, analytic=cylinder_model(radius, depth, model.n_pendulums))
     results = [run_trace(setup, trace) for trace in traces]
     comparisons = [c for _, c, _ in results]

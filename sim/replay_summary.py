@@ -64,8 +64,9 @@ def markdown_table(rows: Sequence[dict[str, Any]]) -> str:
     lines = [header]
     for r in rows:
         ratio = (
-            f"{_cell(r['peak_ratio_mean'], digits=2)} ({_cell(r['peak_ratio_min'], digits=2)}–"
-            f"{_cell(r['peak_ratio_max'], digits=2)})"
+            "–"
+            if r["peak_ratio_mean"] is None
+            else f"{r['peak_ratio_mean']:.2f} ({r['peak_ratio_min']:.2f}–{r['peak_ratio_max']:.2f})"
         )
         lines.append(
             f"| {r['motion_type']} | {r['traces']} | {_cell(r['peak_measured'], 1e3)} "
