@@ -35,6 +35,17 @@ def _meridian_volume(w):
     return w.x[0]
 
 
+def check_azimuthal_order(azimuthal_order: int) -> int:
+    """``azimuthal_order`` as an int if it is a whole number ≥ 0, else InputError."""
+    if (
+        isinstance(azimuthal_order, bool)
+        or int(azimuthal_order) != azimuthal_order
+        or azimuthal_order < 0
+    ):
+        raise InputError(f"azimuthal_order must be a whole number ≥ 0, got {azimuthal_order!r}.")
+    return int(azimuthal_order)
+
+
 @dataclass(frozen=True)
 class MeridianForms:
     """The order-independent assembled pieces of a meridian mesh; ``for_order(m)`` builds one order."""
@@ -76,9 +87,7 @@ class MeridianForms:
 
     def for_order(self, azimuthal_order: int) -> AxisymmetricDiscretisation:
         """The discretisation of azimuthal order m ≥ 0."""
-        if int(azimuthal_order) != azimuthal_order or azimuthal_order < 0:
-            raise InputError(f"azimuthal_order must be an integer ≥ 0, got {azimuthal_order!r}.")
-        m = int(azimuthal_order)
+        m = check_azimuthal_order(azimuthal_order)
         if m == 0:
             dofs = np.arange(self.basis.N)
         else:

@@ -27,7 +27,7 @@ from scipy.sparse import csr_matrix
 
 from .container import Container
 from .errors import InputError
-from .fe_axisymmetric import MeridianForms
+from .fe_axisymmetric import MeridianForms, check_azimuthal_order
 from .fe_condensation import SurfaceCondensation
 from .fe_volume import VolumeDiscretisation
 from .meshing import meridian_mesh, volume_mesh
@@ -186,7 +186,8 @@ def build_fe_model(
     """
     check_model_kind(model)
     if model == "axisymmetric":
-        return axisymmetric_orders(container, mesh_size)(azimuthal_order)
+        order = check_azimuthal_order(azimuthal_order)
+        return axisymmetric_orders(container, mesh_size)(order)
     half = bool(half) and container.kind != "mesh"
     discretisation = VolumeDiscretisation.of_mesh(volume_mesh(container, mesh_size, half), half)
     return FEModel(

@@ -48,7 +48,8 @@ def free_surface_probe(
     vertex_basis = FacetBasis(
         mesh, element, facets=surface_facets, quadrature=(corners, np.ones(facet_dim + 1))
     )
-    vertices = vertex_basis.global_coordinates().value[:facet_dim]  # (facet_dim, facets, corners)
+    # (facet_dim, facets, corners)
+    vertices = np.asarray(vertex_basis.global_coordinates())[:facet_dim]
     origin = vertices[:, :, 0].T  # (facets, dim)
     jacobian = np.moveaxis(vertices[:, :, 1:] - vertices[:, :, :1], 1, 0)  # (facets, dim, dim)
     inverse = np.linalg.inv(jacobian)
@@ -62,11 +63,11 @@ def free_surface_probe(
         reference = local[best]
         for _ in range(_NEWTON_STEPS):
             facet_basis = _facet_basis_at(basis, surface_facets[best], reference)
-            mapped = facet_basis.global_coordinates().value[:facet_dim, 0, 0]
+            mapped = np.asarray(facet_basis.global_coordinates())[:facet_dim, 0, 0]
             if np.abs(mapped - point).max() < 1e-14 * (1 + np.abs(point).max()):
                 break
             reference = reference - inverse[best] @ (mapped - point)
-        values = np.array([phi[0].value[0, 0] for phi in facet_basis.basis])
+        values = np.array([np.asarray(phi[0])[0, 0] for phi in facet_basis.basis])
         rows.append(np.full(values.size, k))
         cols.append(facet_basis.element_dofs[:, 0])
         vals.append(values)

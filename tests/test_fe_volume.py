@@ -1,0 +1,60 @@
+"""3-D FE model (P2 tetrahedra) against the closed-form box and cylinder solutions, half against whole."""
+
+import numpy as np
+import pytest
+from skfem import MeshTet
+
+from sloshtray.identification import analytic
+from sloshtray.identification.container import load_container
+from sloshtray.identification.errors import InputError
+from sloshtray.identification.fe_model import FEModel, build_fe_model
+from sloshtray.identification.fe_volume import VolumeDiscretisation
+from sloshtray.identification.harmonic_response import harmonic_response
+from sloshtray.identification.sloshing_modes import model_modes
+
+
+def excited(fe: FEModel, count: int):
+    """The sway/pitch-excitable modes among the ``count`` lowest."""
+    return [mode for mode in model_modes(fe, count) if mode.excitable]
+
+
+def test_box_modes_along_x_match_the_rectangular_tank():
+    box = load_container("box")
+    length, depth = box.free_surface_size[0], box.fill_height
+    modes = excited(build_fe_model(box, "3d"), 20)[:2]
+    omega = np.array([mode.omega for mode in modes])
+    masses = np.array([mode.effective_mass for mode in modes])
+    assert np.abs(omega / analytic.box_frequencies(length, depth, 2) - 1).max() < 1e-2
+    exact_masses = analytic.box_pendulum_masses(length, depth, 2, box.liquid_mass)
+    assert np.abs(masses / exact_masses - 1).max() < 1e-2
+
+
+def test_cylinder_first_three_antisymmetric_modes_in_3d():
+    fe = build_fe_model(load_container("cylinder"), "3d")
+    omega = np.array([mode.omega for mode in excited(fe, 40)[:3]])
+    assert np.abs(omega / analytic.cylinder_frequencies(0.04, 0.05, 3) - 1).max() < 1e-2
+    assert fe.volume == pytest.approx(np.pi * 0.04**2 * 0.05, rel=1e-4)
+
+
+def tensor_box(half: bool) -> FEModel:
+    """A 100 x 60 x 50 mm box on scikit-fem's structured tetrahedra (whole, or the y >= 0 half)."""
+    y = np.linspace(0, 0.03, 4) if half else np.linspace(-0.03, 0.03, 7)
+    mesh = MeshTet.init_tensor(np.linspace(-0.05, 0.05, 9), y, np.linspace(-0.05, 0, 5))
+    return FEModel(VolumeDiscretisation.of_mesh(mesh, half=half), kind="3d", half=half)
+
+
+def test_half_model_carries_the_whole_bodys_reactions():
+    half, whole = tensor_box(True), tensor_box(False)
+    assert half.volume == pytest.approx(whole.volume, rel=1e-12)
+    omega = 2 * np.pi * np.array([0.01, 1.5, 3.3])  # away from the modes (2.7, 4.8 Hz)
+    a = harmonic_response(half, omega, pivot_height=-0.05)
+    b = harmonic_response(whole, omega, pivot_height=-0.05)
+    for name in ("H_xx", "H_xphi", "H_phiphi", "eta_sway"):
+        assert np.allclose(getattr(a, name), getattr(b, name), rtol=2e-2, atol=0), name
+    assert a.H_xx[0] / omega[0] ** 2 == pytest.approx(half.liquid_mass, rel=1e-4)
+
+
+def test_half_model_mesh_must_be_the_upper_half():
+    mesh = MeshTet.init_tensor(np.linspace(-1, 1, 3), np.linspace(-1, 1, 3), np.linspace(-1, 0, 2))
+    with pytest.raises(InputError, match="y ≥ 0 half"):
+        VolumeDiscretisation.of_mesh(mesh, half=True)
