@@ -23,6 +23,7 @@ LABELS = (
     r"$H_{\varphi\varphi}/s_{\varphi\varphi}$",
 )
 LINE_POINTS = 3000
+PEAK_MARGIN = 0.08  # FE points this close (relative) to a peak do not set the y-range
 
 
 def _model_curve(model: PendulumModel, omega_max: float, pivot_height: float) -> TransferData:
@@ -47,9 +48,16 @@ def _mark_modes(ax, result: IdentificationResult, omega_max: float) -> None:
             )
 
 
-def _limits(values: np.ndarray) -> tuple[float, float]:
-    low, high = float(np.min(values)), float(np.max(values))
-    pad = 0.15 * (high - low)
+def _limits(result: IdentificationResult, k: int) -> tuple[float, float]:
+    """y-range of transfer function k (scaled): the FE plot points away from every peak, padded."""
+    fe = result.fe
+    f = fe.plot.omega / (2 * np.pi)
+    away = np.ones(f.size, dtype=bool)
+    for peak in fe.mode_frequencies_hz[fe.excitable]:
+        away &= np.abs(f / peak - 1) > PEAK_MARGIN
+    values = np.concatenate([fe.plot.stacked()[k][away], fe.fit.stacked()[k]]) / result.scales.s[k]
+    low, high = float(values.min()), float(values.max())
+    pad = 0.1 * (high - low)
     return low - pad, high + pad
 
 
@@ -92,7 +100,7 @@ def plot_transfer_functions(result: IdentificationResult, path: str | os.PathLik
             label="FE, fitted",
         )
         _mark_modes(ax, result, omega_max)
-        ax.set_ylim(*_limits(fit_values))
+        ax.set_ylim(*_limits(result, k))
         ax.set_ylabel(LABELS[k])
         ax.grid(alpha=0.3)
     axes[0].legend(loc="upper left", fontsize=8)
@@ -148,7 +156,7 @@ def plot_region_study(
         label="FE, fit data",
     )
     _mark_modes(ax, result, omega_max)
-    ax.set_ylim(*_limits(fe.fit.H_xx / scales.s[0]))
+    ax.set_ylim(*_limits(result, 0))
     ax.set_xlabel(r"$\Omega = \omega^2 \ell / g$")
     ax.set_ylabel(LABELS[0])
     ax.grid(alpha=0.3)
