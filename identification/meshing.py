@@ -29,6 +29,10 @@ from .gmsh_session import gmsh_model
 # gives about the paper's 3-D resolution (~3000 P2 nodes for the Martini half model).
 MESH_SIZE_FRACTION: dict[str, float] = {"meridian": 0.01, "volume": 0.073}
 
+# A mesh container's surface is split into patches where neighbouring triangles meet at more than this
+# angle; the free surface must be one of them (gmsh remeshes each patch on its own parametrisation).
+SHARP_EDGE_DEGREES = 20.0
+
 _TRIANGLE6, _TETRA10 = 9, 11
 # gmsh numbers the last two edges of a 10-node tetrahedron (2-3, 1-3) the other way round from
 # scikit-fem (1-3, 2-3); the same permutation as meshio's gmsh reader.
@@ -151,7 +155,7 @@ def _add_discrete_body(container: Container) -> None:
     n = len(surface.points)
     gmsh.model.mesh.addNodes(2, patch, np.arange(1, n + 1), surface.points.ravel())
     gmsh.model.mesh.addElementsByType(patch, 2, [], (surface.triangles + 1).ravel())
-    gmsh.model.mesh.classifySurfaces(math.radians(30.0), True, True, math.pi)
+    gmsh.model.mesh.classifySurfaces(math.radians(SHARP_EDGE_DEGREES), True, True, math.pi)
     gmsh.model.mesh.createGeometry()
     loop = gmsh.model.geo.addSurfaceLoop([tag for _, tag in gmsh.model.getEntities(2)])
     gmsh.model.geo.addVolume([loop])
@@ -209,13 +213,18 @@ def _boundaries(
         local = index[nodes[0].astype(np.int64)].reshape(-1, per)[:, :facet_vertices]
         name = _classify(xyz[local.ravel()], dim, half, 1e-9 * scale)
         want = _facet_keys(np.sort(renumber[local].T, axis=0), mesh.nvertices)
-        pos = order[np.searchsorted(keys, want, sorter=order)]
+        pos = order[np.minimum(np.searchsorted(keys, want, sorter=order), len(keys) - 1)]
         if not np.array_equal(keys[pos], want):
             raise SloshtrayError(
                 f"gmsh boundary entity {tag} does not match the volume mesh facets"
             )
         found.setdefault(name, []).append(pos)
     boundaries = {name: np.sort(np.concatenate(parts)) for name, parts in found.items()}
+    if "free_surface" not in boundaries:
+        raise InputError(
+            "the free surface could not be told apart from the wall: they must meet at an angle of "
+            f"more than {SHARP_EDGE_DEGREES:g}°"
+        )
     tagged = np.concatenate(list(boundaries.values()))
     if len(tagged) != len(np.unique(tagged)) or not np.array_equal(
         np.sort(tagged), np.sort(mesh.boundary_facets())
