@@ -75,11 +75,19 @@ def container_targets(
     return positions, trajectory.container_rotation() @ placement.rotation
 
 
+# The planner rounds its sample period so that the move's end is a sample (duration/round(duration
+# · rate)); a physics rate within this fraction of a whole multiple is taken as that multiple.
+RATE_TOLERANCE = 0.01
+
+
 def steps_per_sample(sample_period: float, physics_rate: float) -> int:
-    """Physics steps per control sample; InputError unless the control period is a whole multiple."""
+    """Physics steps per control sample; InputError unless the control period is a whole multiple.
+
+    The physics step is then sample_period / steps exactly (the requested rate up to RATE_TOLERANCE).
+    """
     ratio = sample_period * physics_rate
     steps = round(ratio)
-    if steps < 1 or abs(ratio - steps) > 1e-6 * max(ratio, 1.0):
+    if steps < 1 or abs(ratio - steps) > RATE_TOLERANCE * steps:
         raise InputError(
             f"--physics-rate {physics_rate:g} Hz is not a whole multiple of the plan's sample rate "
             f"{1 / sample_period:g} Hz."
@@ -130,9 +138,9 @@ def run_episode(
     wall_start = time.perf_counter()
     damping = None if options.damping_ratios is None else np.asarray(options.damping_ratios)
     part = build_glass_part(model, inner_profile, options.glass, damping)
-    scene = build_scene(part, options.physics_rate)
     dt = float(trajectory.t[1] - trajectory.t[0])
     substeps = steps_per_sample(dt, options.physics_rate)
+    scene = build_scene(part, substeps / dt)
 
     build_seconds = time.perf_counter() - wall_start
     ik_start = time.perf_counter()
@@ -162,7 +170,7 @@ def run_episode(
         damping_ratios=damping,
     )
     record["max_torque_ratio"] = torque_ratio
-    record["physics_rate_hz"] = options.physics_rate
+    record["physics_rate_hz"] = substeps / dt
     metrics_seconds = time.perf_counter() - metrics_start
     record["physics_real_time_factor"] = record["sim_seconds"] / physics_seconds
     timings = {
@@ -174,10 +182,16 @@ def run_episode(
     return EpisodeResult(record, traces, joints, scene, bodies, timings)
 
 
-def _sensor_columns(physics, element) -> slice:
-    """The columns of one sensor in ``sensordata``."""
-    sensor = physics.bind(element)
-    return slice(int(sensor.adr), int(sensor.adr) + int(sensor.dim))
+def rotation_matrices(quaternions: np.ndarray) -> np.ndarray:
+    """Rotation matrices (T, 3, 3) of unit quaternions (T, 4) in MuJoCo's (w, x, y, z) order."""
+    w, x, y, z = quaternions.T
+    return np.stack(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    ).transpose(2, 0, 1)
 
 
 def _simulate(
@@ -216,20 +230,22 @@ def _simulate(
     sensordata = sensordata[0]
     qpos, qvel = states[:, 1 : 1 + m.nq], states[:, 1 + m.nq : 1 + m.nq + m.nv]
 
-    def column(element: object) -> np.ndarray:
-        return sensordata[:, _sensor_columns(physics, element)]
-
+    sensors = physics.bind(
+        [part.position_sensor, part.orientation_sensor, part.force_sensor, part.torque_sensor]
+        + scene.torque_sensors
+    )
+    position, orientation, force, torque, *servo = (
+        sensordata[:, a : a + n] for a, n in zip(sensors.adr, sensors.dim, strict=True)
+    )
     robot = physics.bind(scene.joints)
     hinges_y, hinges_x = physics.bind(part.hinges_y), physics.bind(part.hinges_x)
-    rotation = np.empty((rows, 3, 3))
-    for k, quaternion in enumerate(column(part.orientation_sensor)):
-        mujoco.mju_quat2Mat(rotation[k].reshape(9), quaternion)
-    torques = np.column_stack([column(sensor)[:, 0] for sensor in scene.torque_sensors])
+    rotation = rotation_matrices(orientation)
+    torques = np.hstack(servo)
     force_limit = np.abs(m.actuator_forcerange[actuator_ids]).max(axis=1)
     traces = EpisodeTraces(
         t=t,
         direction=np.asarray(direction, dtype=float),
-        container_position=column(part.position_sensor),
+        container_position=position,
         container_rotation=rotation,
         target_position=_resample(joints.t, target_positions, t),
         target_rotation=_resample_rotations(joints.t, target_rotations, t),
@@ -239,8 +255,8 @@ def _simulate(
         joint_positions=qpos[:, robot.qposadr],
         joint_velocities=qvel[:, robot.dofadr],
         joint_commands=q_ref,
-        liquid_force=-np.einsum("tij,tj->ti", rotation, column(part.force_sensor)),
-        liquid_torque=-np.einsum("tij,tj->ti", rotation, column(part.torque_sensor)),
+        liquid_force=-np.einsum("tij,tj->ti", rotation, force),
+        liquid_torque=-np.einsum("tij,tj->ti", rotation, torque),
     )
     every = max(1, round(1.0 / (pose_rate * m.opt.timestep))) if pose_rate > 0 else 0
     bodies = _body_poses(m, t[::every], qpos[::every]) if every else None

@@ -110,7 +110,7 @@ def run(args: argparse.Namespace) -> int:
         model,
         plan.trajectory,
         placement,
-        container.rim_profile(per_piece=4),
+        container.rim_profile(),
         tray_mass=args.tray_mass,
         distance=args.distance,
         options=options,

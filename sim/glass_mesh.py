@@ -81,6 +81,30 @@ def check_profile(inner: npt.ArrayLike) -> np.ndarray:
     return profile
 
 
+def simplify_profile(profile: np.ndarray, tolerance: float = 1e-4) -> np.ndarray:
+    """The profile with the points that lie within ``tolerance`` [m] of a chord dropped.
+
+    Ramer-Douglas-Peucker: keeps corners and the ends; a densely sampled curve (a few hundred points)
+    shrinks to a few dozen, which keeps the mesh, its compile time and its inertia computation small.
+    """
+    keep = np.zeros(len(profile), dtype=bool)
+    keep[[0, -1]] = True
+    stack = [(0, len(profile) - 1)]
+    while stack:
+        first, last = stack.pop()
+        if last - first < 2:
+            continue
+        chord = profile[last] - profile[first]
+        offsets = profile[first + 1 : last] - profile[first]
+        length = np.linalg.norm(chord)
+        distance = np.abs(chord[0] * offsets[:, 1] - chord[1] * offsets[:, 0]) / length
+        worst = int(np.argmax(distance))
+        if distance[worst] > tolerance:
+            keep[first + 1 + worst] = True
+            stack += [(first, first + 1 + worst), (first + 1 + worst, last)]
+    return profile[keep]
+
+
 def revolve(profile: np.ndarray, segments: int) -> np.ndarray:
     """Rings of vertices (n_points, segments, 3) of a profile (r, z) revolved about z."""
     theta = 2 * np.pi * np.arange(segments) / segments
@@ -96,7 +120,7 @@ def glass_mesh(inner: npt.ArrayLike, thickness: float, segments: int = 48) -> Gl
     """
     if not thickness > 0:
         raise InputError(f"glass wall thickness must be positive, got {thickness!r} m")
-    inner_profile = check_profile(inner)
+    inner_profile = simplify_profile(check_profile(inner))
     if inner_profile[0, 0] > 0:
         inner_profile = np.vstack([[0.0, inner_profile[0, 1]], inner_profile])
     outer = outer_profile(inner_profile, thickness)

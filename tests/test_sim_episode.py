@@ -36,7 +36,7 @@ def episode(martini, method: str, duration: float = 1.6):
         model,
         plan.trajectory,
         default_placement(),
-        container.rim_profile(per_piece=4),
+        container.rim_profile(),
         tray_mass=0.3,
         distance=0.45,
         options=EpisodeOptions(pose_rate=0.0),
@@ -86,7 +86,7 @@ def test_tracking_and_speed_are_reported_within_limits(tray, upright):
 
 def test_martini_glass_part_weighs_and_balances_as_the_liquid(martini):
     model, container = martini
-    part = build_glass_part(model, container.rim_profile(per_piece=4))
+    part = build_glass_part(model, container.rim_profile())
     scene = build_scene(part, 1000.0)
     physics = scene.physics
     liquid = physics.bind(part.liquid)
@@ -101,7 +101,7 @@ def test_martini_glass_part_weighs_and_balances_as_the_liquid(martini):
 def test_pendulum_hinges_keep_their_own_settings_in_the_composed_scene(martini):
     """The robot's default classes (armature 0.1 on its joints) must not reach the pendulum hinges."""
     model, container = martini
-    part = build_glass_part(model, container.rim_profile(per_piece=4))
+    part = build_glass_part(model, container.rim_profile())
     physics = build_scene(part, 1000.0).physics
     hinges = physics.bind(part.hinges_y + part.hinges_x)
     np.testing.assert_array_equal(hinges.armature, 0.0)
@@ -116,5 +116,6 @@ def test_a_plan_beyond_the_speed_limit_is_refused_naming_joint_and_time(martini)
 
 def test_physics_rate_must_be_a_whole_multiple_of_the_control_rate():
     assert steps_per_sample(0.002, 1000.0) == 2
+    assert steps_per_sample(1.6 / 801, 1000.0) == 2  # the planner's grid, rounded to end the move
     with pytest.raises(InputError, match="--physics-rate 750"):
         steps_per_sample(0.002, 750.0)

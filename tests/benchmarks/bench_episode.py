@@ -40,7 +40,7 @@ def one_episode(record: bool, folder: Path) -> dict[str, float]:
         model,
         plan.trajectory,
         default_placement(),
-        container.rim_profile(per_piece=4),
+        container.rim_profile(),
         tray_mass=0.3,
         distance=0.45,
         options=EpisodeOptions(pose_rate=50.0 if record else 0.0),
