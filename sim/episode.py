@@ -230,10 +230,8 @@ def _simulate(
     sensordata = sensordata[0]
     qpos, qvel = states[:, 1 : 1 + m.nq], states[:, 1 + m.nq : 1 + m.nq + m.nv]
 
-    sensors = physics.bind(
-        [part.position_sensor, part.orientation_sensor, part.force_sensor, part.torque_sensor]
-        + scene.torque_sensors
-    )
+    pose_and_load = [part.position_sensor, part.orientation_sensor, part.force_sensor]
+    sensors = physics.bind([*pose_and_load, part.torque_sensor, *scene.torque_sensors])
     position, orientation, force, torque, *servo = (
         sensordata[:, a : a + n] for a, n in zip(sensors.adr, sensors.dim, strict=True)
     )
