@@ -164,8 +164,7 @@ def _add_discrete_body(container: Container) -> None:
 
 def _generate(dim: int, half: bool, size: float) -> MeshTri2 | MeshTet2:
     """Mesh the current model and convert it to scikit-fem with named boundaries."""
-    gmsh.model.mesh.generate(dim)
-    gmsh.model.mesh.setOrder(2)
+    gmsh.model.mesh.generate(dim)  # order 2 (Mesh.ElementOrder), then untangled
     node_tags, coords, _ = gmsh.model.mesh.getNodes()
     index = np.full(int(node_tags.max()) + 1, -1, dtype=np.int64)
     index[node_tags.astype(np.int64)] = np.arange(len(node_tags))
