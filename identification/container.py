@@ -144,13 +144,15 @@ def preset_names() -> list[str]:
 def load_container(spec: str | Path) -> Container:
     """The container of a preset name (``martini``, ``cylinder``, ...) or of a TOML file path."""
     path = Path(spec)
-    if isinstance(spec, Path) or path.suffix == ".toml" or path.exists() or "/" in str(spec):
-        if not path.is_file():
-            raise InputError(f"container file {str(spec)!r} does not exist")
-        return Container(**container_fields(path), source=str(spec))
-    names = preset_names()
-    if spec not in names:
-        raise InputError(
-            f"container {spec!r} is neither a preset ({', '.join(names)}) nor a TOML file"
+    looks_like_path = isinstance(spec, Path) or path.suffix != "" or len(path.parts) > 1
+    if not looks_like_path and str(spec) in preset_names():
+        return Container(
+            **container_fields(asset_path("containers", f"{spec}.toml")), source=str(spec)
         )
-    return Container(**container_fields(asset_path("containers", f"{spec}.toml")), source=str(spec))
+    if path.is_file():
+        return Container(**container_fields(path), source=str(spec))
+    if looks_like_path:
+        raise InputError(f"container file {str(spec)!r} does not exist")
+    raise InputError(
+        f"container {str(spec)!r} is neither a preset ({', '.join(preset_names())}) nor a TOML file"
+    )
