@@ -69,13 +69,13 @@ def test_smallest_peaks_agree_within_the_linear_bound(model, stokes, stem, ratio
     """On the two smallest-peak traces (18.1 and 18.5 mm), the linear prediction's peak lies within the
     band measured for it and the NRMSE during the motion stays below the bound.
 
-    Measured with this model: TRD_3D 3 s, peak ratio 0.93, NRMSE 0.63; Tilt_LE 20°, ratio 1.33, NRMSE
-    0.50. The bands leave about ±0.1 for numerical changes and no more. The agreement cannot be
+    Measured with this model: TRD_3D 3 s, peak ratio 0.90, NRMSE 0.60; Tilt_LE 20°, ratio 1.30, NRMSE
+    0.48. The bands leave about ±0.1 for numerical changes and no more. The agreement cannot be
     tighter: at η/R ≈ 0.4 the wave is already nonlinear (steepened crests, swirl under the yaw), the
     measured height is a triangulated 'top of the liquid' with ~1 mm noise and a bias below 5 mm
     (data README, caveat 3), and the trajectory is a plan, not a measurement. A sign error in the
-    roll moves the Tilt_LE ratio out of its band (checked: flipping the roll sign gives 1.88 and an
-    NRMSE of 0.90).
+    roll moves the Tilt_LE ratio out of its band (checked: flipping the roll sign gives 1.80 and an
+    NRMSE of 0.84).
     """
     _, c = comparison_of(model, stokes, stem)
     ratio = c.peak_predicted / c.peak_measured
