@@ -25,11 +25,6 @@ class SurfaceMesh:
     triangles: np.ndarray
 
     @classmethod
-    def read(cls, path: Path) -> SurfaceMesh:
-        """The checked surface in the file ``path``; raises InputError if unreadable, open or bad."""
-        return cls.from_arrays(*read_triangles(path), str(path))
-
-    @classmethod
     def from_arrays(cls, points: np.ndarray, triangles: np.ndarray, label: str) -> SurfaceMesh:
         """Merge duplicate vertices, check closed and manifold, orient outwards."""
         points, triangles = merge_vertices(points, triangles)
