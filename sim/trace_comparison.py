@@ -17,6 +17,9 @@ from typing import Any
 
 import numpy as np
 
+from sloshtray.control.validation import nrmse as relative_rms_error
+from sloshtray.control.validation import peak_and_residual
+
 from .damping import DecayFit, fit_decay
 from .measured_trace import MeasuredTrace
 from .replay import Replay
@@ -63,11 +66,10 @@ def motion_type(stem: str) -> str:
 
 
 def nrmse(predicted: np.ndarray, measured: np.ndarray) -> float | None:
-    """RMS(predicted − measured) / RMS(measured); None for an empty window."""
-    if measured.size == 0:
+    """RMS(predicted − measured) / RMS(measured); None for an empty or all-zero window."""
+    if measured.size == 0 or not np.any(measured):
         return None
-    scale = float(np.sqrt(np.mean(measured**2)))
-    return float(np.sqrt(np.mean((predicted - measured) ** 2)) / scale) if scale > 0 else None
+    return relative_rms_error(measured, predicted)
 
 
 def predicted_decay(prediction: Replay, start: float, end: float, omega: float) -> DecayFit | None:
@@ -86,14 +88,16 @@ def compare(trace: MeasuredTrace, prediction: Replay, model_omega: float) -> Tra
     ``model_omega`` [rad/s] is the model's first-mode frequency, the guess of the decay fits.
     """
     start, end = prediction.motion_window
-    during = (prediction.t >= start) & (prediction.t <= end)
-    after = (prediction.t > end) & (prediction.t <= end + 3 * 2 * np.pi / model_omega)
+    # DESIGN.md's measures; the height is zero before the motion starts, so "t ≤ end" is the move.
+    peak, residual = peak_and_residual(
+        prediction.t, prediction.height[:, None], end, 2 * np.pi / model_omega
+    )
     base = TraceComparison(
         stem=trace.stem,
         motion_type=motion_type(trace.stem),
         model_frequency_hz=model_omega / (2 * np.pi),
-        peak_predicted=float(prediction.height[during].max()),
-        residual_predicted=float(prediction.height[after].max()),
+        peak_predicted=peak,
+        residual_predicted=residual,
         max_tilt=float(np.max(np.abs(prediction.tilt))),
         max_vertical_acceleration_ratio=prediction.max_vertical_acceleration_ratio,
         tracked_point_height=prediction.tracked_point_height,

@@ -12,7 +12,7 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-import time
+import timeit
 from collections.abc import Callable
 
 from sloshtray.identification.analytic import cylinder_model
@@ -26,14 +26,9 @@ from sloshtray.sim.trace_comparison import compare
 REPEATS = 10
 
 
-def best_of(function: Callable[[], object], repeats: int = REPEATS) -> float:
-    """The fastest of ``repeats`` runs [s]."""
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return min(times)
+def best_of(function: Callable[[], object]) -> float:
+    """The fastest of REPEATS runs [s]."""
+    return min(timeit.repeat(function, number=1, repeat=REPEATS))
 
 
 def main() -> None:
