@@ -10,17 +10,12 @@ import numpy as np
 from sloshtray.identification.files import atomic_path
 from sloshtray.identification.pendulum_model import PendulumModel
 
-from .planner import Plan
+from .planner import Plan, wall_elevation
 
 
 def _wall_elevation_mm(model: PendulumModel, plan: Plan) -> np.ndarray | None:
     """Δη (T, P) [mm] at the model's elevation points, None without an elevation output."""
-    if model.elevation is None:
-        return None
-    trajectory = plan.trajectory
-    return 1e3 * model.elevation.evaluate(
-        trajectory.angles, trajectory.phi, trajectory.origin_acceleration_linear, model.g
-    )
+    return None if model.elevation is None else 1e3 * wall_elevation(model, plan.trajectory)
 
 
 def plot_plan(model: PendulumModel, plan: Plan, path: str | os.PathLike[str]) -> None:

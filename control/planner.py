@@ -18,9 +18,12 @@ import numpy.typing as npt
 from sloshtray.identification.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
 
+from .large_pitch import compensated_origin, lateral_specific_force
 from .maneuvers import Design, design, motion
 from .pendulum_response import pendulum_response
 from .trajectory import Trajectory
+
+_RESCALE_ITERATIONS = 8  # fixed-point steps on the flat output's distance (2-3 suffice)
 
 
 @dataclass(frozen=True)
@@ -53,6 +56,14 @@ def _unit_direction(direction: npt.ArrayLike) -> np.ndarray:
     return d / np.linalg.norm(d)
 
 
+def wall_elevation(model: PendulumModel, trajectory: Trajectory) -> np.ndarray:
+    """Δη (T, P) [m] at the model's elevation points, from the angles and the exact pose's f_x'."""
+    force, _ = trajectory.lateral_specific_force(model.g)
+    return model.elevation.evaluate(
+        trajectory.angles, trajectory.phi, force + model.g * trajectory.phi, model.g
+    )
+
+
 def slosh_summary(model: PendulumModel, trajectory: Trajectory) -> dict[str, Any]:
     """Peak (during the move) and residual (three first-mode periods after it) of every pendulum.
 
@@ -69,15 +80,45 @@ def slosh_summary(model: PendulumModel, trajectory: Trajectory) -> dict[str, Any
         "peak_elevation_mm": None,
     }
     if model.elevation is not None:
-        eta = np.abs(
-            model.elevation.evaluate(
-                trajectory.angles, trajectory.phi, trajectory.origin_acceleration_linear, model.g
-            )
-        ).max(axis=1)
+        eta = np.abs(wall_elevation(model, trajectory)).max(axis=1)
         summary["peak_elevation_mm"] = float(eta[during].max() * 1e3)
         if after.any():
             summary["residual_elevation_mm"] = float(eta[after].max() * 1e3)
     return summary
+
+
+def _linear_check(
+    model: PendulumModel,
+    t: np.ndarray,
+    end: int,
+    force: np.ndarray,
+    force_rate: np.ndarray,
+    pitch: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """All N pendulums under the container-frame lateral specific force f_x' and the pitch (4, T).
+
+    (8c) is driven by ẍ_O − g φ = f_x', so ẍ_O := f_x' + g φ is handed to pendulum_response with its
+    rate (Hermite hold). The check is split at the end of the move (the jerk jumps there); after it
+    the container rests and the pendulums swing freely from their end state.
+    """
+    g = model.g
+    move = slice(0, end + 1)
+    angles, rates = pendulum_response(
+        model,
+        t[move],
+        force[move] + g * pitch[0, move],
+        pitch[0, move],
+        pitch[2, move],
+        input_rates=(force_rate[move] + g * pitch[1, move], pitch[1, move], pitch[3, move]),
+    )
+    if t.size > end + 1:
+        rest = np.zeros(t.size - end)
+        after = pendulum_response(
+            model, t[end:], rest, rest, rest, initial=np.column_stack([angles[-1], rates[-1]])
+        )
+        angles = np.vstack([angles, after[0][1:]])
+        rates = np.vstack([rates, after[1][1:]])
+    return angles, rates
 
 
 def _plan_from_design(
@@ -95,25 +136,20 @@ def _plan_from_design(
     end = round(duration / step)
     t = np.arange(end + round(hold / step) + 1) * step
     t[end] = duration  # exactly, so that the polynomial sees τ = 1 at the end sample
-    move = motion(model, plan_design, t, distance, duration)
     pivot_height = plan_design.pivot_height
-    origin_acceleration = move.pivot[2] - pivot_height * move.pitch[2]
-    origin_jerk = move.pivot[3] - pivot_height * move.pitch[3]
-    angles, rates = pendulum_response(
-        model,
-        t[: end + 1],
-        origin_acceleration[: end + 1],
-        move.pitch[0, : end + 1],
-        move.pitch[2, : end + 1],
-        input_rates=(origin_jerk[: end + 1], move.pitch[1, : end + 1], move.pitch[3, : end + 1]),
-    )
-    if t.size > end + 1:  # at rest after the move: the free oscillation from the end state
-        rest = np.zeros(t.size - end)
-        after = pendulum_response(
-            model, t[end:], rest, rest, rest, initial=np.column_stack([angles[-1], rates[-1]])
-        )
-        angles = np.vstack([angles, after[0][1:]])
-        rates = np.vstack([rates, after[1][1:]])
+    pivot_distance = distance
+    for _ in range(_RESCALE_ITERATIONS):  # the container's end point: rescale the flat output
+        move = motion(model, plan_design, t, pivot_distance, duration)
+        if pivot_height == 0:
+            origin = move.pivot
+            break
+        origin = compensated_origin(t, move.pivot, move.pitch, pivot_height, model.g, end)
+        miss = distance - origin[0, end]
+        if abs(miss) <= 1e-12 * distance:
+            break
+        pivot_distance += miss
+    force, force_rate = lateral_specific_force(origin, move.pitch, pivot_height, model.g)
+    angles, rates = _linear_check(model, t, end, force, force_rate, move.pitch)
     trajectory = Trajectory(
         t=t,
         x_P=move.pivot[0],
@@ -124,6 +160,10 @@ def _plan_from_design(
         phid=move.pitch[1],
         phidd=move.pitch[2],
         phiddd=move.pitch[3],
+        x_O=origin[0],
+        xd_O=origin[1],
+        xdd_O=origin[2],
+        xddd_O=origin[3],
         angles=angles,
         angle_rates=rates,
         pivot_height=pivot_height,
@@ -138,6 +178,7 @@ def _plan_from_design(
         "tray_length": plan_design.tray_length,
         "duration": duration,
         "distance": distance,
+        "pivot_distance": float(trajectory.x_P[-1]),
         "max_pitch": float(np.abs(trajectory.phi).max()),
         "max_acceleration": float(acceleration.max()),
         **slosh_summary(model, trajectory),

@@ -1,11 +1,14 @@
 """A planned container motion: pivot path, pitch and the pendulum response, with the exact container pose.
 
-Kinematics handed to the robot (and used by the MuJoCo episode): the planner's x_P(t) and φ(t) are the
-pivot displacement along ``direction`` and the pitch of a rigid pendulum hinged at the pivot P, a
-height L_P above the free surface. The container origin O (free-surface centre) then follows the EXACT
-pendulum kinematics O = P + R(φ) (0, 0, −L_P): it moves back by L_P sin φ and lifts by L_P (1 − cos φ).
-The container frame's orientation is R(φ), a rotation by φ about e_z × direction. For methods without
-a tray, L_P = 0 and x_P is the container origin itself.
+Kinematics handed to the robot (and used by the MuJoCo episode), the EXACT pose of the container
+frame, with z up and the container origin O (free-surface centre) relative to its start:
+- orientation R(φ), a rotation by the plan's pitch φ about e_z × direction;
+- vertical motion z_O = L_P (1 − cos φ), the lift of the tray pendulum;
+- horizontal motion x_O along ``direction``: for a tray plan it is chosen so that the lateral specific
+  force in the container frame, ẍ_O cos φ − (z̈_O + g) sin φ, is exactly the linear design's
+  ẍ_P − L_P φ̈ − g φ (see ``large_pitch``); this is the pendulum kinematics x_P − L_P sin φ up to
+  terms of third order in φ. Without a tray (L_P = 0) it is x_P itself.
+The planner's x_P, φ (and derivatives) are the coordinates of the linearised design (21)-(29).
 """
 
 from __future__ import annotations
@@ -16,6 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from sloshtray.identification.files import atomic_output
+
+from .large_pitch import lateral_specific_force, lift
 
 
 @dataclass(frozen=True)
@@ -31,6 +36,10 @@ class Trajectory:
     phid: np.ndarray
     phidd: np.ndarray
     phiddd: np.ndarray
+    x_O: np.ndarray  # (T,) horizontal container-origin displacement along direction, exact pose
+    xd_O: np.ndarray
+    xdd_O: np.ndarray
+    xddd_O: np.ndarray
     angles: np.ndarray  # (T, N) pendulum angles of the plan's model (linear check, all N pendulums)
     angle_rates: np.ndarray  # (T, N)
     pivot_height: float  # L_P [m]; 0 for methods without a tray
@@ -48,27 +57,26 @@ class Trajectory:
         d = np.array([self.direction[0], self.direction[1], 0.0])
         return horizontal[:, None] * d + vertical[:, None] * np.array([0.0, 0.0, 1.0])
 
-    @property
-    def origin_acceleration_linear(self) -> np.ndarray:
-        """ẍ_O = ẍ_P − L_P φ̈ (T,) [m/s^2]: the linearised origin acceleration along the direction."""
-        return self.xdd_P - self.pivot_height * self.phidd
+    def _lift(self) -> np.ndarray:
+        return lift(np.vstack([self.phi, self.phid, self.phidd, self.phiddd]), self.pivot_height)
 
     def container_origin(self) -> np.ndarray:
         """Position (T, 3) [m] of the container origin relative to its start, world z up (exact)."""
-        lp, s, c = self.pivot_height, np.sin(self.phi), np.cos(self.phi)
-        return self._along(self.x_P - lp * s, lp * (1 - c))
+        return self._along(self.x_O, self._lift()[0])
 
     def container_origin_velocity(self) -> np.ndarray:
         """Velocity (T, 3) [m/s] of the container origin (exact kinematics)."""
-        lp, s, c = self.pivot_height, np.sin(self.phi), np.cos(self.phi)
-        return self._along(self.xd_P - lp * c * self.phid, lp * s * self.phid)
+        return self._along(self.xd_O, self._lift()[1])
 
     def container_origin_acceleration(self) -> np.ndarray:
         """Acceleration (T, 3) [m/s^2] of the container origin (exact kinematics)."""
-        lp, s, c = self.pivot_height, np.sin(self.phi), np.cos(self.phi)
-        w2 = self.phid**2
-        horizontal = self.xdd_P - lp * (c * self.phidd - s * w2)
-        return self._along(horizontal, lp * (s * self.phidd + c * w2))
+        return self._along(self.xdd_O, self._lift()[2])
+
+    def lateral_specific_force(self, g: float) -> tuple[np.ndarray, np.ndarray]:
+        """f_x' (T,) [m/s^2] and its rate: the specific force along the container's x axis (exact)."""
+        origin = np.vstack([self.x_O, self.xd_O, self.xdd_O, self.xddd_O])
+        pitch = np.vstack([self.phi, self.phid, self.phidd, self.phiddd])
+        return lateral_specific_force(origin, pitch, self.pivot_height, g)
 
     def container_rotation(self) -> np.ndarray:
         """Orientation (T, 3, 3) of the container frame in the world: rotation by φ about the pitch axis."""

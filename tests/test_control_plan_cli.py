@@ -44,8 +44,8 @@ def test_plan_writes_csv_json_and_plot(main, model_file, tmp_path, capsys):
         "phi_3",
     ]
     table = np.loadtxt(out, delimiter=",", skiprows=1)
-    assert table[-1, 1] == pytest.approx(0.45) and table[-1, 0] > 1.6
     record = json.loads(summary.read_text())
+    assert table[-1, 1] == pytest.approx(record["pivot_distance"]) and table[-1, 0] > 1.6
     for key in (
         "method",
         "tray_length",

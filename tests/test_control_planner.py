@@ -9,7 +9,8 @@ from math import comb, factorial
 
 import numpy as np
 import pytest
-from scipy.integrate import quad
+from scipy.integrate import quad, solve_ivp
+from scipy.interpolate import CubicSpline
 from scipy.special import j1, jnp_zeros
 
 from sloshtray.control.planner import fastest_duration, plan_maneuver
@@ -120,15 +121,19 @@ def test_flat_output_structure_and_rest_value(model, plans):
     trajectory = tray.trajectory
     q = np.column_stack([trajectory.x_P, trajectory.phi, trajectory.angles[:, :2]])
     y_f = q @ flat.position_coefficients
-    expected = 0.45 * transition(trajectory.t, trajectory.duration, 6, 1)[0]
+    distance = tray.summary["pivot_distance"]  # the flat output's, rescaled for the exact pose
+    assert distance == pytest.approx(0.45, abs=2e-3)
+    expected = distance * transition(trajectory.t, trajectory.duration, 6, 1)[0]
     assert np.abs(y_f - expected).max() < 1e-9  # the linear check's angles reproduce (26)
-    assert trajectory.x_P[-1] == pytest.approx(0.45, abs=1e-12)  # y_f = x_P at rest
+    rest = trajectory.t >= trajectory.duration
+    assert np.abs(trajectory.x_P[rest] - distance).max() < 1e-12  # y_f = x_P at rest
+    assert np.abs(trajectory.phi[rest]).max() < 1e-12
 
 
 def test_flat_output_ode_gives_the_input(plans):
     tray = plans["tray"]
     flat, t = tray.design.flat, tray.trajectory.t
-    y = 0.45 * transition(t, tray.trajectory.duration, 6, flat.order + 1)
+    y = tray.summary["pivot_distance"] * transition(t, tray.trajectory.duration, 6, flat.order + 1)
     by_states = flat.states(y[1:].T)[:, flat.coefficients.size // 2]  # ẍ_P from d/dt of (27)
     assert np.allclose(flat.input(y.T), by_states, atol=1e-9)
 
@@ -167,17 +172,58 @@ def test_all_controller_modes_come_to_rest_for_n_prime_equal_n():
     assert residual.max() < 1e-9  # order-25 polynomial: needs the cancellation-free evaluation
 
 
-def test_container_pose_follows_the_pendulum_kinematics(plans):
+def test_container_pose_is_exact_and_rests_at_the_distance(plans, model):
     trajectory = plans["tray"].trajectory
     origin, rotation = trajectory.container_origin(), trajectory.container_rotation()
-    lp = trajectory.pivot_height
-    # O = P + R(φ)(0, 0, −L_P), P = (x_P, 0, L_P) relative to O's start.
-    pivot = np.column_stack([trajectory.x_P, 0 * trajectory.t, np.full_like(trajectory.t, lp)])
-    assert np.allclose(origin, pivot + rotation @ np.array([0, 0, -lp]), atol=1e-14)
+    lp, phi = trajectory.pivot_height, trajectory.phi
+    assert np.allclose(origin[:, 2], lp * (1 - np.cos(phi)), atol=1e-15)  # the tray's lift
+    # Horizontally within a millimetre of the pendulum kinematics x_P − L_P sin φ ...
+    assert np.abs(origin[:, 0] - (trajectory.x_P - lp * np.sin(phi))).max() < 1e-3
+    # ... and exactly the linear design's lateral specific force in the container frame.
+    force = np.einsum(
+        "ti,ti->t",
+        trajectory.container_origin_acceleration() + np.array([0, 0, model.g]),
+        rotation[:, :, 0],
+    )
+    design = trajectory.xdd_P - lp * trajectory.phidd - model.g * phi
+    assert np.abs(force - design).max() < 1e-12
+    assert origin[-1] == pytest.approx([0.45, 0.0, 0.0], abs=1e-11)
+    assert np.abs(trajectory.container_origin_velocity()[-1]).max() < 1e-11
     assert np.allclose(rotation @ np.swapaxes(rotation, 1, 2), np.eye(3), atol=1e-14)
     dt = trajectory.t[1] - trajectory.t[0]
     velocity = np.gradient(origin, dt, axis=0)
     assert np.allclose(velocity[5:-5], trajectory.container_origin_velocity()[5:-5], atol=1e-5)
+
+
+def _nonlinear_first_pendulum(model, trajectory, origin_x):
+    """Peak |φ_1| of the EXACT (large-angle) first pendulum hinged in the container, by solve_ivp.
+
+    l θ̈ = ẍ_h cos θ − (z̈_h + g) sin θ, θ = φ + φ_1, hinge h = O + R(φ)(0, 0, −L_1).
+    """
+    t, g, first = trajectory.t, model.g, model.pendulums[0]
+    acceleration = CubicSpline(t, np.gradient(np.gradient(origin_x, t), t))
+    pitch = CubicSpline(t, trajectory.phi)
+    lift = CubicSpline(t, trajectory.container_origin()[:, 2])
+
+    def rhs(time, state):
+        phi, phid, phidd = pitch(time), pitch(time, 1), pitch(time, 2)
+        xh = acceleration(time) - first.L * (np.cos(phi) * phidd - np.sin(phi) * phid**2)
+        zh = lift(time, 2) + first.L * (np.sin(phi) * phidd + np.cos(phi) * phid**2)
+        theta = state[0]
+        return [state[1], (xh * np.cos(theta) - (zh + g) * np.sin(theta)) / first.l]
+
+    solution = solve_ivp(rhs, (0, t[-1]), [0.0, 0.0], t_eval=t, rtol=1e-10, atol=1e-13)
+    return np.abs(solution.y[0] - trajectory.phi).max()
+
+
+def test_large_pitch_compensation_keeps_mode_1_quiet_in_the_exact_pendulum(plans, model):
+    # An independent nonlinear model: with the plain pendulum kinematics x_O = x_P − L_P sin φ the
+    # 0.23 rad pitch drives mode 1 to ~1.5 % of the upright move; the compensated pose does not.
+    trajectory = plans["tray"].trajectory
+    upright = plans["upright"].summary["peak_rad"][0]
+    plain = trajectory.x_P - trajectory.pivot_height * np.sin(trajectory.phi)
+    assert _nonlinear_first_pendulum(model, trajectory, plain) / upright > 5e-3
+    assert _nonlinear_first_pendulum(model, trajectory, trajectory.x_O) / upright < 1e-3
 
 
 def test_waiter_keeps_the_axis_along_the_specific_force(plans, model):

@@ -52,10 +52,11 @@ def main() -> None:
     trajectory = plan.trajectory
     from sloshtray.control.pendulum_response import pendulum_response
 
-    acc, phi, phidd = trajectory.origin_acceleration_linear, trajectory.phi, trajectory.phidd
+    force, force_rate = trajectory.lateral_specific_force(model.g)
+    phi, phidd = trajectory.phi, trajectory.phidd
+    acc = force + model.g * phi
     foh = best_of(lambda: pendulum_response(model, trajectory.t, acc, phi, phidd))
-    jerk = trajectory.xddd_P - trajectory.pivot_height * trajectory.phiddd
-    rates = (jerk, trajectory.phid, trajectory.phiddd)
+    rates = (force_rate + model.g * trajectory.phid, trajectory.phid, trajectory.phiddd)
     hermite = best_of(
         lambda: pendulum_response(model, trajectory.t, acc, phi, phidd, input_rates=rates)
     )
