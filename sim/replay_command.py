@@ -37,7 +37,7 @@ HELP = (
     "Replay measured robot trajectories through the pendulum model and compare the sloshing height."
 )
 SCHEMA = "sloshtray.replay/1"
-SENSITIVITY_HEIGHTS = {"tracked point at the bottom": -1.0, "tracked point 80 mm above": 0.08}
+ABOVE_SURFACE = 0.08  # [m] the alternative tracked point above the free surface (sensitivity)
 
 
 @dataclass(frozen=True)
@@ -157,7 +157,9 @@ def damping_ratios(setup: Setup, fitted: float | None) -> np.ndarray:
 def run_trace(setup: Setup, trace: MeasuredTrace) -> tuple[Replay, TraceComparison, dict[str, Any]]:
     """Replay one trace with the chosen assumptions, compare, and redo it under the alternatives."""
 
-    def once(model: PendulumModel, height: float, zeta: np.ndarray, exact_tilt: bool = True):
+    def once(
+        model: PendulumModel, height: float, zeta: np.ndarray, exact_tilt: bool = True
+    ) -> tuple[Replay, TraceComparison]:
         prediction = replay(model, trace, height, zeta, exact_tilt=exact_tilt)
         return prediction, compare(trace, prediction, float(model.natural_frequencies[0]))
 
@@ -170,8 +172,8 @@ def run_trace(setup: Setup, trace: MeasuredTrace) -> tuple[Replay, TraceComparis
         zeta = first_zeta
     _, depth, _ = container_size(setup.model)
     variants = {
-        label: (setup.model, depth * h if h < 0 else h, zeta, True)
-        for label, h in SENSITIVITY_HEIGHTS.items()
+        "tracked point at the bottom": (setup.model, -depth, zeta, True),
+        f"tracked point {ABOVE_SURFACE * 1e3:g} mm above": (setup.model, ABOVE_SURFACE, zeta, True),
     }
     variants["linearised tilt term R·φ"] = (setup.model, setup.tracked_point_height, zeta, False)
     variants["undamped"] = (setup.model, setup.tracked_point_height, 0 * zeta, True)
