@@ -19,7 +19,7 @@ from sloshtray.identification.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
 
 from .large_pitch import compensated_origin, lateral_specific_force
-from .maneuvers import Design, design, motion
+from .maneuvers import Design, Motion, design, motion
 from .pendulum_response import pendulum_response
 from .trajectory import Trajectory
 
@@ -121,6 +121,42 @@ def _linear_check(
     return angles, rates
 
 
+def _compensated_path(
+    model: PendulumModel,
+    plan_design: Design,
+    t: np.ndarray,
+    end: int,
+    distance: float,
+    duration: float,
+) -> tuple[Motion, np.ndarray]:
+    """The tray plan and the container's horizontal path (large_pitch), ending at ``distance``.
+
+    The flat algebra is linear in the distance, the container's end point x_O(T) = d + O(d³) is not:
+    secant steps on the flat output's distance d until x_O(T) = ``distance`` (to 1e-12, relative).
+    """
+    unit = motion(model, plan_design, t, 1.0, duration)
+
+    def path(scale: float) -> tuple[Motion, np.ndarray]:
+        move = Motion(scale * unit.pivot, scale * unit.pitch)
+        lp = plan_design.pivot_height
+        return move, compensated_origin(t, move.pivot, move.pitch, lp, model.g, end)
+
+    previous, pivot_distance = None, distance
+    move, origin = path(pivot_distance)
+    for _ in range(_RESCALE_ITERATIONS):
+        miss = distance - origin[0, end]
+        if abs(miss) <= 1e-12 * distance:
+            break
+        if previous is None:  # x_O(T) ≈ d + c d³: slope 1 + 3 c d²
+            slope = 1.0 + 3.0 * (origin[0, end] - pivot_distance) / pivot_distance
+        else:
+            slope = (origin[0, end] - previous[1]) / (pivot_distance - previous[0])
+        previous = (pivot_distance, origin[0, end])
+        pivot_distance += miss / slope
+        move, origin = path(pivot_distance)
+    return move, origin
+
+
 def _plan_from_design(
     model: PendulumModel,
     plan_design: Design,
@@ -137,17 +173,11 @@ def _plan_from_design(
     t = np.arange(end + round(hold / step) + 1) * step
     t[end] = duration  # exactly, so that the polynomial sees τ = 1 at the end sample
     pivot_height = plan_design.pivot_height
-    pivot_distance = distance
-    for _ in range(_RESCALE_ITERATIONS):  # the container's end point: rescale the flat output
-        move = motion(model, plan_design, t, pivot_distance, duration)
-        if pivot_height == 0:
-            origin = move.pivot
-            break
-        origin = compensated_origin(t, move.pivot, move.pitch, pivot_height, model.g, end)
-        miss = distance - origin[0, end]
-        if abs(miss) <= 1e-12 * distance:
-            break
-        pivot_distance += miss
+    if pivot_height == 0:  # no tray: the container origin is the planned point itself
+        move = motion(model, plan_design, t, distance, duration)
+        origin = move.pivot
+    else:
+        move, origin = _compensated_path(model, plan_design, t, end, distance, duration)
     force, force_rate = lateral_specific_force(origin, move.pitch, pivot_height, model.g)
     angles, rates = _linear_check(model, t, end, force, force_rate, move.pitch)
     trajectory = Trajectory(
