@@ -12,7 +12,6 @@ import json
 import math
 from typing import Any
 
-from sloshtray.identification.errors import InputError
 from sloshtray.identification.files import atomic_output
 from sloshtray.identification.model_source import load_model
 from sloshtray.identification.pendulum_model import PendulumModel
@@ -121,8 +120,6 @@ def _print_table(plans: list[Plan]) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Plan (all methods with --compare), print, then write the requested files."""
-    if isinstance(args.control_modes, int) and args.control_modes < 0:
-        raise InputError(f"--control-modes must be zero or positive, not {args.control_modes}.")
     model = load_model(args.model)
     methods = METHODS if args.compare else (args.method,)
     plans = [

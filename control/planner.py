@@ -2,7 +2,8 @@
 
 ``plan_maneuver`` returns a :class:`Plan`: the :class:`Trajectory`, the tray length and a summary
 computed by the linear check (:func:`pendulum_response`) on the FULL model, all N pendulums, whatever
-the number N' of modes the controller knows. ``fastest_duration`` bisects on the duration.
+the number N' of modes the controller knows, driven by the exact container pose the robot gets (its
+container-frame lateral specific force and pitch). ``fastest_duration`` bisects on the duration.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from .maneuvers import Design, Motion, design, motion
 from .pendulum_response import pendulum_response
 from .trajectory import Trajectory
 
-_RESCALE_ITERATIONS = 8  # fixed-point steps on the flat output's distance (2-3 suffice)
+_RESCALE_ITERATIONS = 8  # secant steps on the flat output's distance (2-3 suffice)
 
 
 @dataclass(frozen=True)
