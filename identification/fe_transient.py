@@ -10,8 +10,8 @@ a = (ẍ_P + (z − L_P) φ̈, 0, −x φ̈), so the wall condition ∂p/∂n = 
 :class:`HHTIntegrator` integrates the system as the index-1 DAE it is; that is HHT-α on the exact
 condensation onto the free surface (see its docstring), so the numerical damping acts on the sloshing
 modes only and damps just the ones the step does not resolve. The step gives ``steps_per_period``
-steps to the highest mode of interest: by default the third sway-excitable sloshing mode (the paper's
-model keeps three; Sect. 5.3).
+steps to the highest mode of interest: by default the third sloshing mode that sway or pitch excites
+(the paper's model keeps three; Sect. 5.3).
 
 Outputs per step: the liquid's force F_x and torque M_y about P (eq. 5; dynamic pressure only, so no
 static torque), and the relative surface elevation Δη = p/(ρg) + x φ (Sect. 5.4) at chosen points
@@ -21,7 +21,6 @@ static torque), and the relative surface elevation Δη = p/(ρg) + x φ (Sect. 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol
 
 import numpy as np
 import numpy.typing as npt
@@ -29,32 +28,15 @@ import scipy.sparse as sp
 from scipy.interpolate import CubicSpline
 
 from .errors import InputError
+from .fe_model import FEModel
 from .hht_integrator import HHTIntegrator, time_step
+from .sloshing_modes import model_modes
 
 DEFAULT_ALPHA = -0.05  # slight numerical damping (ρ∞ = 0.905)
 DEFAULT_STEPS_PER_PERIOD = 32
 DEFAULT_MODES_OF_INTEREST = 3
-_PARTICIPATION_FLOOR = 1e-8  # relative modal mass below which a mode counts as not sway-excitable
+RELEVANT_PARTICIPATION = 1e-4  # relative to the largest participation factor
 _SNAPSHOT_ANGLES = 48  # azimuthal resolution of axisymmetric snapshots
-
-
-class SloshFEModel(Protocol):
-    """The part of ``fe_model.FEModel`` used here."""
-
-    kind: str
-    density: float
-    g: float
-    K: sp.csr_matrix
-    M_s: sp.csr_matrix
-    sway_load: np.ndarray
-    force_x: np.ndarray
-    surface_dofs: np.ndarray
-    surface_points: np.ndarray
-    wall_points: np.ndarray
-
-    def torque_y(self, pivot_height: float) -> np.ndarray: ...
-    def pitch_load(self, pivot_height: float) -> np.ndarray: ...
-    def elevation_operator(self, points: npt.ArrayLike) -> sp.csr_matrix: ...
 
 
 @dataclass(frozen=True)
@@ -74,23 +56,21 @@ class FETransientResult:
     highest_mode_hz: float  # the mode the step resolves
 
 
-def sloshing_frequencies(model: SloshFEModel) -> tuple[np.ndarray, np.ndarray]:
-    """Sloshing frequencies ω_n [rad/s] (ascending, zero mode left out) and their sway modal mass [kg]."""
-    condensation = model.condensation  # type: ignore[attr-defined]
-    keep = ~condensation.zero_modes
-    lam = condensation.eigenvalues[keep]
-    participation = condensation.modal_loads(model.sway_load)[keep, 0]
-    return np.sqrt(model.g * lam), model.density * participation**2 / lam
+def highest_mode_of_interest(model: FEModel, modes: int = DEFAULT_MODES_OF_INTEREST) -> float:
+    """ω [rad/s] of the ``modes``-th relevant sloshing mode (fewer if the model has fewer).
+
+    Relevant: a sway or pitch participation above ``RELEVANT_PARTICIPATION`` of the largest one, so
+    that the modes of other symmetries which an unstructured 3-D mesh couples in weakly do not count.
+    """
+    found = model_modes(model, model.n_dofs)
+    largest = max((mode.participation for mode in found), default=0.0)
+    relevant = [m.omega for m in found if m.participation > RELEVANT_PARTICIPATION * largest]
+    if not relevant:
+        raise InputError("The FE model has no sloshing mode that sway or pitch excites.")
+    return float(relevant[min(modes, len(relevant)) - 1])
 
 
-def highest_mode_of_interest(model: SloshFEModel, modes: int = DEFAULT_MODES_OF_INTEREST) -> float:
-    """ω [rad/s] of the ``modes``-th sway-excitable sloshing mode (fewer if the model has fewer)."""
-    omega, modal_mass = sloshing_frequencies(model)
-    excitable = omega[modal_mass > _PARTICIPATION_FLOOR * modal_mass.max()]
-    return float(excitable[min(modes, excitable.size) - 1])
-
-
-def snapshot_operator(model: SloshFEModel) -> tuple[np.ndarray, sp.csr_matrix]:
+def snapshot_operator(model: FEModel) -> tuple[np.ndarray, sp.csr_matrix]:
     """Points (S, 2) covering the free surface and the map p -> p at those points.
 
     The points are the free-surface DOFs themselves: for the axisymmetric model (p = P(r) cos mθ) the
@@ -100,7 +80,7 @@ def snapshot_operator(model: SloshFEModel) -> tuple[np.ndarray, sp.csr_matrix]:
     points = np.asarray(model.surface_points, dtype=float)
     n = model.K.shape[0]
     if model.kind == "axisymmetric":
-        order = int(model.azimuthal_order or 0)  # type: ignore[attr-defined]
+        order = int(model.azimuthal_order or 0)
         theta = np.linspace(0.0, 2 * np.pi, _SNAPSHOT_ANGLES, endpoint=False)
         r = points[:, 0]
         xy = np.column_stack(
@@ -114,7 +94,7 @@ def snapshot_operator(model: SloshFEModel) -> tuple[np.ndarray, sp.csr_matrix]:
                 np.r_[weights, 0.0],
                 np.r_[columns, 0],
             )
-    elif getattr(model, "half", False):
+    elif model.half:
         mirrored = points[:, 1] > 1e-12 * float(np.ptp(points[:, 0]))
         xy = np.vstack([points, points[mirrored] * [1.0, -1.0]])
         columns = np.r_[dofs, dofs[mirrored]]
@@ -132,7 +112,7 @@ def _resample(t: np.ndarray, values: np.ndarray, t_new: np.ndarray) -> np.ndarra
 
 
 def simulate_fe_transient(
-    model: SloshFEModel,
+    model: FEModel,
     t: npt.ArrayLike,
     xdd_P: npt.ArrayLike,
     phi: npt.ArrayLike,

@@ -7,8 +7,16 @@ integrator is checked independently of the FE; then the FE model under prescribe
 import numpy as np
 import pytest
 import scipy.linalg as la
+from harmonic_ramp import ramped_sine, steady_amplitude
 
+from sloshtray.identification.container import load_container
 from sloshtray.identification.errors import InputError
+from sloshtray.identification.fe_model import build_fe_model
+from sloshtray.identification.fe_transient import (
+    highest_mode_of_interest,
+    simulate_fe_transient,
+)
+from sloshtray.identification.harmonic_response import harmonic_response
 from sloshtray.identification.hht_integrator import (
     HHTIntegrator,
     amplification_matrix,
@@ -134,21 +142,15 @@ def test_bad_parameters_are_input_errors():
 
 # --- The FE model under prescribed container motion -------------------------------------------------
 
-from sloshtray.identification.container import load_container  # noqa: E402
-from sloshtray.identification.fe_model import build_fe_model  # noqa: E402
-from sloshtray.identification.fe_transient import (  # noqa: E402
-    highest_mode_of_interest,
-    simulate_fe_transient,
-)
-from sloshtray.identification.harmonic_response import harmonic_response  # noqa: E402
 
 PIVOT = 0.234
+TEST_MESH_SIZE = 0.008  # [m] a coarse P2 mesh (~200-300 DOFs) keeps the tests fast
 
 
 @pytest.fixture(scope="module")
 def cylinder_fe():
     """The cylinder preset (R 40 mm, h 50 mm) on its default axisymmetric P2 mesh."""
-    return build_fe_model(load_container("cylinder"), "axisymmetric")
+    return build_fe_model(load_container("cylinder"), "axisymmetric", mesh_size=TEST_MESH_SIZE)
 
 
 def test_fe_free_vibration_conserves_energy_with_alpha_zero(cylinder_fe):
@@ -218,36 +220,18 @@ def test_fe_sway_impulse_converges_with_order_two(cylinder_fe, alpha):
     assert np.all(np.abs(orders - 2) < 0.2), (errors, orders)
 
 
-def smoothstep(tau):
-    """C³ ramp from 0 to 1 on [0, 1] and its first two derivatives."""
-    tau = np.clip(tau, 0.0, 1.0)
-    s = tau**4 * (35 - 84 * tau + 70 * tau**2 - 20 * tau**3)
-    ds = 140 * tau**3 * (1 - tau) ** 3
-    dds = 420 * tau**2 * (1 - tau) ** 2 * (1 - 2 * tau)
-    return s, ds, dds
-
-
 def test_harmonic_sway_steady_state_reproduces_the_harmonic_analysis(cylinder_fe):
     """x_P = s(t) sin ωt, ramped up smoothly over 12 periods; F_x then oscillates with H_xx(ω) x̂."""
     model = cylinder_fe
     omega = 2 * np.pi * 4.5  # between the first two sloshing modes
     period = 2 * np.pi / omega
-    ramp, end = 12 * period, 24 * period
-    t = np.linspace(0.0, end, 24 * 400 + 1)
-    s, ds, dds = smoothstep(t / ramp)
-    ds, dds = ds / ramp, dds / ramp**2
-    xdd = (
-        dds * np.sin(omega * t)
-        + 2 * ds * omega * np.cos(omega * t)
-        - s * omega**2 * np.sin(omega * t)
-    )
+    t = np.linspace(0.0, 24 * period, 24 * 400 + 1)
+    _, xdd = ramped_sine(t, omega, ramp=12 * period)
     zero = np.zeros_like(t)
     result = simulate_fe_transient(
         model, t, xdd, zero, zero, PIVOT, alpha=0.0, highest_mode=omega, steps_per_period=400
     )
-    window = result.t > end - 10 * period
-    basis = np.column_stack([np.sin(omega * result.t), np.cos(omega * result.t)])[window]
-    (in_phase, quadrature), *_ = np.linalg.lstsq(basis, result.force_x[window], rcond=None)
+    in_phase, quadrature = steady_amplitude(result.t, result.force_x, omega, t[-1] - 10 * period)
     H_xx = harmonic_response(model, [omega], PIVOT).H_xx[0]
     assert in_phase == pytest.approx(H_xx, rel=1e-3)
     assert abs(quadrature) < 1e-3 * abs(H_xx)

@@ -23,6 +23,7 @@ from sloshtray.identification.model_source import load_model
 from sloshtray.sim.cli import main
 
 PIVOT = 0.234
+TEST_MESH_SIZE = 0.008  # [m] a coarse P2 mesh (~200-300 DOFs) keeps the tests fast
 
 
 @pytest.fixture(scope="module")
@@ -66,7 +67,7 @@ def test_static_torque_is_the_low_frequency_pitch_stiffness(analytic_cylinder):
 
 def test_fe_transient_matches_the_analytic_cylinder_pendulums(analytic_cylinder):
     """Independent models of one cylinder: FE (this mesh) and the literature's pendulums."""
-    fe_model = build_fe_model(load_container("cylinder"), "axisymmetric")
+    fe_model = build_fe_model(load_container("cylinder"), "axisymmetric", mesh_size=TEST_MESH_SIZE)
     for method in ("tray", "upright"):
         plan = plan_maneuver(analytic_cylinder, method=method)
         metrics = validate_plan(analytic_cylinder, fe_model, plan).metrics
@@ -81,7 +82,7 @@ def test_fe_transient_matches_the_analytic_cylinder_pendulums(analytic_cylinder)
 def martini():
     """The identified Martini model, its axisymmetric FE model and the tray and upright runs."""
     model = load_model("martini")
-    fe_model = build_fe_model(load_container("martini"), "axisymmetric")
+    fe_model = build_fe_model(load_container("martini"), "axisymmetric", mesh_size=TEST_MESH_SIZE)
     return {
         method: validate_plan(model, fe_model, plan_maneuver(model, method=method))
         for method in ("tray", "upright")
@@ -109,7 +110,16 @@ def test_validate_command_writes_json_plot_and_snapshots(tmp_path, analytic_cyli
     model_file = tmp_path / "cylinder.json"
     model_file.write_text(json.dumps(record))
     out = {name: tmp_path / name for name in ("v.json", "v.png", "s.png")}
-    argv = ["validate", str(model_file), "--duration", "1.2", "--json", str(out["v.json"])]
+    argv = [
+        "validate",
+        str(model_file),
+        "--duration",
+        "1.2",
+        "--mesh-size",
+        "0.008",
+        "--json",
+        str(out["v.json"]),
+    ]
     argv += ["--plot", str(out["v.png"]), "--snapshots", str(out["s.png"])]
     assert main(argv) == 0
     metrics = json.loads(out["v.json"].read_text())
