@@ -86,14 +86,13 @@ class Trajectory:
         return np.eye(3) + s * K + (1 - c) * (K @ K)  # Rodrigues
 
     def write_csv(self, path: str | os.PathLike[str]) -> None:
-        """The DESIGN.md trajectory CSV: t, x_P, xd_P, xdd_P, phi, phid, phidd, phi_1..phi_N."""
+        """The DESIGN.md trajectory CSV: t, x_P, xd_P, xdd_P, phi, phid, phidd, phi_1..phi_N, then the
+        container origin's exact pose x_O (along the direction) and z_O (up) that the robot follows."""
         n = self.angles.shape[1]
-        header = ["t", "x_P", "xd_P", "xdd_P", "phi", "phid", "phidd"] + [
-            f"phi_{i + 1}" for i in range(n)
-        ]
-        table = np.column_stack(
-            [self.t, self.x_P, self.xd_P, self.xdd_P, self.phi, self.phid, self.phidd, self.angles]
-        )
+        header = ["t", "x_P", "xd_P", "xdd_P", "phi", "phid", "phidd"]
+        header += [f"phi_{i + 1}" for i in range(n)] + ["x_O", "z_O"]
+        columns = [self.t, self.x_P, self.xd_P, self.xdd_P, self.phi, self.phid, self.phidd]
+        table = np.column_stack([*columns, self.angles, self.x_O, self._lift()[0]])
         with atomic_output(path) as handle:
             np.savetxt(
                 handle, table, delimiter=",", header=",".join(header), comments="", fmt="%.12g"

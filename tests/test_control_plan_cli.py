@@ -31,21 +31,12 @@ def test_plan_writes_csv_json_and_plot(main, model_file, tmp_path, capsys):
     assert code == 0
     assert "tray length L_T   43." in capsys.readouterr().out
     header = out.read_text().splitlines()[0].split(",")
-    assert header == [
-        "t",
-        "x_P",
-        "xd_P",
-        "xdd_P",
-        "phi",
-        "phid",
-        "phidd",
-        "phi_1",
-        "phi_2",
-        "phi_3",
-    ]
+    names = ["t", "x_P", "xd_P", "xdd_P", "phi", "phid", "phidd", "phi_1", "phi_2", "phi_3"]
+    assert header == [*names, "x_O", "z_O"]
     table = np.loadtxt(out, delimiter=",", skiprows=1)
     record = json.loads(summary.read_text())
     assert table[-1, 1] == pytest.approx(record["pivot_distance"]) and table[-1, 0] > 1.6
+    assert table[-1, -2:] == pytest.approx([0.45, 0.0], abs=1e-11)  # the container at rest
     for key in (
         "method",
         "tray_length",
