@@ -15,6 +15,8 @@ This is independent of the planner's algebra: it only needs the pendulum paramet
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import numpy.typing as npt
 from scipy.linalg import expm
@@ -28,13 +30,15 @@ _UNIFORM_TOLERANCE = 1e-9  # relative spread of the time steps below which the s
 Gammas = list[tuple[np.ndarray, np.ndarray]]
 
 
+@functools.lru_cache(maxsize=256)
 def _hold_step(omega: float, zeta: float, h: float, hermite: bool) -> tuple[np.ndarray, Gammas]:
     """Φ and, per input channel, (Γ_a, Γ_b) of x_{k+1} = Φ x_k + Σ_c (Γ_a v_c,k + Γ_b v_c,k+1).
 
     x = [φ_i, φ̇_i]. Channels: [u] for the first-order hold (u linear over the step); [u, u̇] for the
     cubic Hermite hold. The step is integrated exactly: for the augmented state [x, u, u', u'', u''']
     with u''' constant, E = expm(M h) gives x(h) = Φ x + E_1 u + E_2 u' + E_3 u'' + E_4 u''' (at the
-    step's start), and the hold fixes u', u'', u''' from the samples.
+    step's start), and the hold fixes u', u'', u''' from the samples. Cached: a plan's check, a sweep
+    and an episode reuse the same steps (the arrays returned must not be modified).
     """
     block = np.zeros((6, 6))
     block[:2, :2] = [[0.0, 1.0], [-(omega**2), -2.0 * zeta * omega]]

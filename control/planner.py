@@ -115,7 +115,13 @@ def _linear_check(
     if t.size > end + 1:
         rest = np.zeros(t.size - end)
         after = pendulum_response(
-            model, t[end:], rest, rest, rest, initial=np.column_stack([angles[-1], rates[-1]])
+            model,
+            t[end:],
+            rest,
+            rest,
+            rest,
+            initial=np.column_stack([angles[-1], rates[-1]]),
+            input_rates=(rest, rest, rest),  # the move's (cached) Hermite steps
         )
         angles = np.vstack([angles, after[0][1:]])
         rates = np.vstack([rates, after[1][1:]])
