@@ -22,7 +22,7 @@ from sloshtray.identification.pendulum_model import PendulumModel
 
 from .flat_output import FlatOutput, flat_output
 from .rest_to_rest import shaped_transition, transition
-from .tray_system import check_control_modes, tray_system
+from .tray_system import check_control_modes, check_tray, tray_system
 from .tray_tuning import TrayTuning, tune_tray_length
 
 METHODS = ("tray", "tray-untuned", "upright", "zv", "zvd", "waiter")
@@ -64,10 +64,7 @@ def design(
         flat = flat_output(tuning.system.A, tuning.system.b, uncontrollable=2)
         return Design(method, r, pivot_height, tuning.tray_length, tuning, flat)
     if method == "tray-untuned":
-        if not np.isfinite(pivot_height) or pivot_height <= 0:
-            raise InputError(f"The pivot height must be positive, not {pivot_height!r} m.")
-        if not np.isfinite(tray_mass) or tray_mass <= 0:
-            raise InputError(f"The tray mass must be positive, not {tray_mass!r} kg.")
+        check_tray(pivot_height, tray_mass)
         length = model.centre_of_mass_depth
         system = tray_system(model, pivot_height, tray_mass, length, control_modes=0)
         return Design(method, r, pivot_height, length, None, flat_output(system.A, system.b, 0))

@@ -52,6 +52,14 @@ def check_control_modes(model: PendulumModel, control_modes: int) -> None:
         )
 
 
+def check_tray(pivot_height: float, tray_mass: float) -> None:
+    """L_P [m] and m_T [kg] must be positive and finite."""
+    if not np.isfinite(pivot_height) or pivot_height <= 0:
+        raise InputError(f"The pivot height must be positive, not {pivot_height!r} m.")
+    if not np.isfinite(tray_mass) or tray_mass <= 0:
+        raise InputError(f"The tray mass must be positive, not {tray_mass!r} kg.")
+
+
 def liquid_matrices(
     model: PendulumModel, pivot_height: float, control_modes: int
 ) -> tuple[np.ndarray, np.ndarray]:

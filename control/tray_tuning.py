@@ -16,7 +16,14 @@ from scipy.optimize import brentq
 from sloshtray.identification.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
 
-from .tray_system import TraySystem, check_control_modes, liquid_matrices, state_space, tray_system
+from .tray_system import (
+    TraySystem,
+    check_control_modes,
+    check_tray,
+    liquid_matrices,
+    state_space,
+    tray_system,
+)
 
 _GRID_POINTS = 32  # sign-change scan of wᵀb over [0, L_max]
 _ROOT_TOLERANCE = 1e-9  # |wᵀb| at a root, relative to the scan's largest |wᵀb|; larger = a jump
@@ -93,10 +100,7 @@ def tune_tray_length(
     check_control_modes(model, control_modes)
     if control_modes < 1:
         raise InputError("The tuned tray needs at least one control mode (--control-modes ≥ 1).")
-    if not np.isfinite(pivot_height) or pivot_height <= 0:
-        raise InputError(f"The pivot height must be positive, not {pivot_height!r} m.")
-    if not np.isfinite(tray_mass) or tray_mass <= 0:
-        raise InputError(f"The tray mass must be positive, not {tray_mass!r} kg.")
+    check_tray(pivot_height, tray_mass)
     height = _liquid_height(model)
     span = 20.0 * (pivot_height + height)
     # Fine near the container, geometric beyond: the root sits near L_1 + l_1 for a heavy tray.
