@@ -23,7 +23,7 @@ from sloshtray.control.trajectory import Trajectory
 from sloshtray.identification.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
 
-from .episode_metrics import EpisodeTraces, episode_record
+from .episode_metrics import EpisodeTraces, episode_record, liquid_reaction
 from .glass_part import GlassOptions, build_glass_part
 from .ik_tracker import JointTrajectory, build_ik_model, joint_speed_limits, track_tool_trajectory
 from .recording import BodySamples
@@ -230,9 +230,10 @@ def _simulate(
     sensordata = sensordata[0]
     qpos, qvel = states[:, 1 : 1 + m.nq], states[:, 1 + m.nq : 1 + m.nq + m.nv]
 
-    pose_and_load = [part.position_sensor, part.orientation_sensor, part.force_sensor]
-    sensors = physics.bind([*pose_and_load, part.torque_sensor, *scene.torque_sensors])
-    position, orientation, force, torque, *servo = (
+    pose = [part.position_sensor, part.orientation_sensor]
+    liquid = [part.com_sensor, part.velocity_sensor, part.angular_momentum_sensor]
+    sensors = physics.bind([*pose, *liquid, *scene.torque_sensors])
+    position, orientation, com, com_velocity, angular_momentum, *servo = (
         sensordata[:, a : a + n] for a, n in zip(sensors.adr, sensors.dim, strict=True)
     )
     robot = physics.bind(scene.joints)
@@ -240,6 +241,16 @@ def _simulate(
     rotation = rotation_matrices(orientation)
     torques = np.hstack(servo)
     force_limit = np.abs(m.actuator_forcerange[actuator_ids]).max(axis=1)
+    flange = position - rotation @ (part.tool_rotation.T @ part.tool_position)
+    liquid_force, liquid_torque = liquid_reaction(
+        t,
+        physics.bind(part.liquid).subtreemass,
+        m.opt.gravity,
+        com,
+        com_velocity,
+        angular_momentum,
+        flange,
+    )
     traces = EpisodeTraces(
         t=t,
         direction=np.asarray(direction, dtype=float),
@@ -253,8 +264,8 @@ def _simulate(
         joint_positions=qpos[:, robot.qposadr],
         joint_velocities=qvel[:, robot.dofadr],
         joint_commands=q_ref,
-        liquid_force=-np.einsum("tij,tj->ti", rotation, force),
-        liquid_torque=-np.einsum("tij,tj->ti", rotation, torque),
+        liquid_force=liquid_force,
+        liquid_torque=liquid_torque,
     )
     every = max(1, round(1.0 / (pose_rate * m.opt.timestep))) if pose_rate > 0 else 0
     bodies = _body_poses(m, t[::every], qpos[::every]) if every else None

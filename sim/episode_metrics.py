@@ -28,8 +28,8 @@ class EpisodeTraces:
     axis is e_z × direction. Accelerations are second differences of the sampled container pose: with
     stiff servos under ``implicitfast`` the velocity update is implicit, so MuJoCo's explicit
     ``qacc`` (and its acceleration sensors) differ from the motion the integrator actually produces.
-    ``liquid_force`` and ``liquid_torque`` are the liquid's reaction on the container [N], [N m]
-    about the container origin.
+    ``liquid_force`` and ``liquid_torque`` are the liquid's reaction on the container [N], [N m],
+    the torque about the flange centre (where the robot feels it), from ``liquid_reaction``.
     """
 
     t: np.ndarray  # (T,) [s]
@@ -88,6 +88,37 @@ def second_difference(values: np.ndarray, t: np.ndarray) -> np.ndarray:
     result[1:-1] = (values[2:] - 2 * values[1:-1] + values[:-2]) / h**2
     result[0], result[-1] = result[1], result[-2]
     return result
+
+
+def liquid_reaction(
+    t: np.ndarray,
+    mass: float,
+    gravity: np.ndarray,
+    com: np.ndarray,
+    com_velocity: np.ndarray,
+    angular_momentum: np.ndarray,
+    point: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Force [N] and torque about ``point`` [N m] of the liquid on its container, (T, 3) each, world.
+
+    Newton-Euler for the liquid bodies (frozen mass and pendulums), whose only other load is gravity:
+    the container exerts F_c = dP/dt − m g and, about a moving point A, τ_c = dL_A/dt + v_A × P −
+    (r − r_A) × m g, with P = m v the momentum, r the centre and L_A = L + (r − r_A) × P. The liquid's
+    reaction is the negative. Derivatives are central differences of the sampled states: MuJoCo's
+    force sensors use the explicit accelerations, which under ``implicitfast`` with stiff servos
+    differ from the motion the integrator produces by 20 % here.
+    """
+    momentum = mass * com_velocity
+    weight = mass * np.asarray(gravity, dtype=float)
+    lever = com - point
+    moment = angular_momentum + np.cross(lever, momentum)
+    force_on_liquid = np.gradient(momentum, t, axis=0) - weight
+    torque_on_liquid = (
+        np.gradient(moment, t, axis=0)
+        + np.cross(np.gradient(point, t, axis=0), momentum)
+        - np.cross(lever, weight)
+    )
+    return -force_on_liquid, -torque_on_liquid
 
 
 def position_errors(traces: EpisodeTraces) -> np.ndarray:

@@ -10,8 +10,9 @@ normal, turned by Rx(π) so that the glass stands upright under a flange that po
   the site ``container_frame`` marks the container origin.
 - ``liquid``: welded to the glass; its inertial is the frozen mass m0 at depth L0 with inertia I0
   about the pitch and roll axes (paper Fig. 2; the liquid does not turn with a yaw, so no inertia
-  about the axis); its site ``liquid_frame`` carries the force and torque sensors that measure what
-  the container exerts on the whole liquid. Sensors on ``container_frame`` give its pose.
+  about the axis). Sensors give the centre, momentum and angular momentum of the whole liquid (frozen
+  mass and pendulums), from which the liquid's reaction on the container follows (see
+  ``episode_metrics.liquid_reaction``), and the pose of ``container_frame``.
 - ``pendulum_i``: hinged at depth L_i on the axis by two hinges, about y (the paper's φ_i, same sign
   as eq. (6)) and about x, with a point mass m_i a rod length l_i below the pivot. The rod is massless,
   nothing collides, and each hinge has viscous damping 2 ζ_i m_i l_i² ω_i so that mode i decays with
@@ -112,8 +113,9 @@ class GlassPart:
     hinges_y: list[mjcf.Element]  # φ_i, about the container's y axis
     hinges_x: list[mjcf.Element]
     container_frame: mjcf.Element
-    force_sensor: mjcf.Element  # force of the container on the liquid, liquid_frame axes [N]
-    torque_sensor: mjcf.Element  # its torque about the container origin [N m]
+    com_sensor: mjcf.Element  # centre of mass of the liquid, world [m]
+    velocity_sensor: mjcf.Element  # velocity of that centre, world [m/s]
+    angular_momentum_sensor: mjcf.Element  # about that centre, world [kg m²/s]
     position_sensor: mjcf.Element  # container origin in the world [m]
     orientation_sensor: mjcf.Element  # container frame → world, quaternion (w, x, y, z)
 
@@ -220,7 +222,6 @@ def build_glass_part(
         mass=frozen.m,
         diaginertia=(frozen.I, frozen.I, 0.0),
     )
-    liquid_frame = liquid.add("site", name="liquid_frame", size=(0.002,))
 
     pendulums, hinges_y, hinges_x = [], [], []
     point_inertia = POINT_MASS_GYRATION**2
@@ -263,8 +264,9 @@ def build_glass_part(
         )
         pendulums.append(body)
 
-    force = root.sensor.add("force", name="liquid_force", site=liquid_frame)
-    torque = root.sensor.add("torque", name="liquid_torque", site=liquid_frame)
+    com = root.sensor.add("subtreecom", name="liquid_com", body=liquid)
+    velocity = root.sensor.add("subtreelinvel", name="liquid_velocity", body=liquid)
+    angular = root.sensor.add("subtreeangmom", name="liquid_angular_momentum", body=liquid)
     frame = {"objtype": "site", "objname": container_frame}
     position = root.sensor.add("framepos", name="container_position", **frame)
     orientation = root.sensor.add("framequat", name="container_orientation", **frame)
@@ -278,8 +280,9 @@ def build_glass_part(
         hinges_y=hinges_y,
         hinges_x=hinges_x,
         container_frame=container_frame,
-        force_sensor=force,
-        torque_sensor=torque,
+        com_sensor=com,
+        velocity_sensor=velocity,
+        angular_momentum_sensor=angular,
         position_sensor=position,
         orientation_sensor=orientation,
     )

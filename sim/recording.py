@@ -4,8 +4,8 @@ Entity tree (the layout): ``/world`` holds the bodies (robot links, glass, pendu
 its world pose over time) and the planned and actual container paths; ``/joints/commanded/<joint>``
 and ``/joints/actual/<joint>`` the joint angles [rad]; ``/slosh/phi_<i>`` MuJoCo's pendulum angles
 [rad] and ``/slosh/elevation/<k>`` the surface elevation [mm] at the model's points;
-``/forces/force/<axis>`` [N] and ``/forces/torque/<axis>`` [N m] the liquid's reaction on the container
-about its origin (world axes); ``/tracking/position_mm`` and ``/tracking/orientation_mrad``.
+``/forces/force/<axis>`` [N] and ``/forces/torque/<axis>`` [N m] the liquid's reaction on the container,
+carried to the flange (torque about the flange centre, world axes); ``/tracking/position_mm`` and ``/tracking/orientation_mrad``.
 Everything is on the time line ``time`` in seconds, sent as whole columns. The blueprint is saved
 into the file, so the recording opens arranged; nothing opens a window.
 """

@@ -44,13 +44,23 @@ def episode(martini, method: str, duration: float = 1.6):
 
 
 @pytest.fixture(scope="module")
-def tray(martini):
-    return episode(martini, "tray").record
+def tray_run(martini):
+    return episode(martini, "tray")
 
 
 @pytest.fixture(scope="module")
-def upright(martini):
-    return episode(martini, "upright").record
+def upright_run(martini):
+    return episode(martini, "upright")
+
+
+@pytest.fixture(scope="module")
+def tray(tray_run):
+    return tray_run.record
+
+
+@pytest.fixture(scope="module")
+def upright(upright_run):
+    return upright_run.record
 
 
 def test_tray_leaves_residual_below_half_a_millimetre_and_a_tenth_of_upright(tray, upright):
@@ -58,13 +68,6 @@ def test_tray_leaves_residual_below_half_a_millimetre_and_a_tenth_of_upright(tra
     assert tray["residual_elevation_mm"] < 0.1 * upright["residual_elevation_mm"]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="The planner designs the tray with the linear model but hands the robot the exact "
-    "pendulum kinematics; at the tray's 0.23 rad pitch the terms x''(1 - cos phi) and "
-    "g(phi - sin phi) drive mode 1 to about 1.5 % of the upright peak (linear model of the exact "
-    "pose), 2 % in MuJoCo. See notes/episode.md.",
-)
 def test_first_mode_stays_below_a_hundredth_of_upright_during_the_tray_move(tray, upright):
     assert tray["peak_rad"][0] < 1e-2 * upright["peak_rad"][0]
 
@@ -82,6 +85,21 @@ def test_tracking_and_speed_are_reported_within_limits(tray, upright):
         assert record["max_orientation_error_mrad"] < 5.0
         assert record["sim_seconds"] > 1.6 + 3 * 0.3  # the hold covers three first-mode periods
     assert tray["max_pitch"] > 0.1 > upright["max_pitch"]
+
+
+def test_liquid_reaction_is_the_liquids_inertia_and_weight(martini, upright_run):
+    """The force on the container pushes against the acceleration and carries the weight."""
+    model, container = martini
+    traces = upright_run.traces
+    weight = container.liquid_mass * model.g
+    horizontal = traces.liquid_force @ traces.direction
+    acceleration = traces.origin_acceleration_along
+    # Quasi-static share: the liquid pushes back against the acceleration (H_xx → +m ω², (9a)).
+    assert np.corrcoef(horizontal, acceleration)[0, 1] < -0.8
+    np.testing.assert_allclose(traces.liquid_force[0], [0, 0, -weight], atol=1e-3 * weight)
+    # At rest the weight acts on the glass axis, under the flange: a lever below 1 mm (the sag tilts
+    # the axis by about 1 mrad).
+    assert np.linalg.norm(traces.liquid_torque[0]) < weight * 1e-3
 
 
 def test_martini_glass_part_weighs_and_balances_as_the_liquid(martini):

@@ -17,6 +17,7 @@ from dm_control import mjcf
 
 from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.errors import InputError
+from sloshtray.sim.episode_metrics import liquid_reaction
 from sloshtray.sim.glass_mesh import glass_mesh
 from sloshtray.sim.glass_part import GlassOptions, GlassPart, build_glass_part
 
@@ -74,11 +75,7 @@ def test_liquid_bodies_weigh_and_balance_as_the_liquid(model):
     origin = physics.bind(part.container_frame)
     com = origin.xmat.reshape(3, 3).T @ (liquid.subtree_com - origin.xpos)
     np.testing.assert_allclose(com, [0.0, 0.0, -H / 2], atol=1e-12)
-    # The container holds the liquid up with its weight and no torque about the origin.
-    force = physics.bind(part.force_sensor).sensordata
-    torque = physics.bind(part.torque_sensor).sensordata
-    np.testing.assert_allclose(force, [0, 0, liquid_mass * model.g], rtol=1e-9, atol=1e-12)
-    np.testing.assert_allclose(torque, 0.0, atol=1e-12)
+    np.testing.assert_allclose(physics.bind(part.com_sensor).sensordata, liquid.subtree_com)
 
 
 def test_glass_mesh_volume_is_the_shell_volume():
@@ -134,6 +131,44 @@ def test_coupled_oscillation_matches_the_lagrange_equations(model):
     in_plane = np.sqrt(scipy.linalg.eigh(K, M, eigvals_only=True))
     expected = np.sort(np.concatenate([in_plane, model.natural_frequencies]))  # + hinges about x
     np.testing.assert_allclose(frequencies(continuous_eigenvalues(physics)), expected, rtol=1e-4)
+
+
+def test_liquid_reaction_is_the_paper_force_and_torque(model):
+    """The reaction from MuJoCo's momenta vs (8a)-(8b), F_x = −M₀·q̈, M_y = −(M₁·q̈ + K₁·q), about P."""
+    part = build_glass_part(model, PROFILE)
+    world = upright_world(part, joints=True)
+    physics = mjcf.Physics.from_mjcf_model(world)
+    m, d = physics.model.ptr, physics.data.ptr
+    slide, hinge = (physics.bind(world.find("joint", n)) for n in ("x_P", "phi"))
+    angles = physics.bind(part.hinges_y)
+    slide.qpos, angles.qpos = 2e-4, [1e-3, -5e-4, 3e-4]
+    adr = np.concatenate([[slide.qposadr, hinge.qposadr], angles.qposadr]).astype(int)
+    sensors = physics.bind([part.com_sensor, part.velocity_sensor, part.angular_momentum_sensor])
+    steps = 3000
+    q, qd, data = np.empty((steps, adr.size)), np.empty((steps, adr.size)), []
+    for k in range(steps):
+        q[k], qd[k] = d.qpos[adr], d.qvel[adr]
+        mujoco.mj_step(m, d)
+        data.append(d.sensordata[sensors.adr[0] : sensors.adr[-1] + 3].copy())
+    com, velocity, angular = np.split(np.array(data), 3, axis=1)
+    t = physics.timestep() * np.arange(steps)
+    # P rides on the slide, L_P above the container origin at rest (world z of the joints).
+    pivot = np.zeros((steps, 3))
+    pivot[:, 0], pivot[:, 2] = q[:, 0], 1.0 - part.options.flange_offset + PIVOT_HEIGHT
+    force, torque = liquid_reaction(
+        t, model.total_mass, m.opt.gravity, com, velocity, angular, pivot
+    )
+    qdd = np.gradient(qd, t, axis=0)
+    M, K = model.mass_matrix(PIVOT_HEIGHT), model.stiffness_matrix(PIVOT_HEIGHT)
+    inner = slice(1, -1)  # central differences
+    expected_force = -(qdd @ M[0])[inner]
+    expected_torque = -(qdd @ M[1] + q @ K[1])[inner]
+    for simulated, expected in (
+        (force[inner, 0], expected_force),
+        (torque[inner, 1], expected_torque),
+    ):
+        relative_rms = np.sqrt(np.mean((simulated - expected) ** 2) / np.mean(expected**2))
+        assert relative_rms < 1e-4  # small oscillation: the linear (8a)-(8b) hold
 
 
 def test_damping_ratio_gives_the_free_decay(model):
