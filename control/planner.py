@@ -24,7 +24,8 @@ from .maneuvers import Design, Motion, design, motion
 from .pendulum_response import pendulum_response
 from .trajectory import Trajectory
 
-_RESCALE_ITERATIONS = 8  # secant steps on the flat output's distance (2-3 suffice)
+_RESCALE_ITERATIONS = 20  # secant steps on the distance (3 at 0.2 rad pitch, 9 at 0.7 rad)
+_MAX_PITCH = 1.0  # [rad] beyond which the compensated pose is not sought (cos φ → 0)
 
 
 @dataclass(frozen=True)
@@ -153,7 +154,7 @@ def _compensated_path(
     for _ in range(_RESCALE_ITERATIONS):
         miss = distance - origin[0, end]
         if abs(miss) <= 1e-12 * distance:
-            break
+            return move, origin
         if previous is None:  # x_O(T) ≈ d + c d³: slope 1 + 3 c d²
             slope = 1.0 + 3.0 * (origin[0, end] - pivot_distance) / pivot_distance
         else:
@@ -161,7 +162,13 @@ def _compensated_path(
         previous = (pivot_distance, origin[0, end])
         pivot_distance += miss / slope
         move, origin = path(pivot_distance)
-    return move, origin
+        if np.abs(move.pitch[0]).max() >= _MAX_PITCH:
+            break
+    raise InputError(
+        f"The duration {duration:g} s is too short for a {distance:g} m move on the virtual tray: "
+        f"it would pitch the container by {np.abs(unit.pitch[0]).max() * distance:.2f} rad, beyond "
+        "the small-angle design; choose a longer duration."
+    )
 
 
 def _plan_from_design(

@@ -260,6 +260,7 @@ def test_fastest_duration_meets_the_limits(model):
         ({"duration": -1.0}, "duration"),
         ({"control_modes": 4}, "control modes"),
         ({"method": "zv", "duration": 0.1}, "shaper"),
+        ({"duration": 0.5}, "too short"),
         ({"method": "magic"}, "method"),
         ({"pivot_height": 0.05, "tray_mass": 1e-5}, "No tray length"),
     ],
