@@ -4,8 +4,9 @@ Lifecycle: build (glass part + UR3e scene) → IK (the plan's container poses be
 tracks them; a plan beyond the UR3e's limits is refused with a sentence naming joint and time) →
 reset (the robot at the start configuration, settled under the payload with the pendulums at rest)
 → per physics step: the servo reference interpolated from the IK samples, with velocity feed-forward
-→ collect traces → metrics. The container pose handed to the robot is the planner's exact pendulum
-kinematics (``Trajectory.container_origin``/``container_rotation``), placed on the task line.
+→ collect traces → metrics. The container pose handed to the robot is the planner's exact pose
+(``Trajectory.container_origin``/``container_rotation``: pitch, tray lift, and at large pitch the
+horizontal path that keeps the linear design's forcing), placed on the task line.
 """
 
 from __future__ import annotations
@@ -23,10 +24,9 @@ from sloshtray.control.trajectory import Trajectory
 from sloshtray.identification.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
 
-from .episode_metrics import EpisodeTraces, episode_record, liquid_reaction
-from .glass_part import GlassOptions, build_glass_part
+from .episode_metrics import BodySamples, EpisodeTraces, episode_record, liquid_reaction
+from .glass_part import GlassOptions, build_glass_part, damping_coefficients
 from .ik_tracker import JointTrajectory, build_ik_model, joint_speed_limits, track_tool_trajectory
-from .recording import BodySamples
 from .scene import Scene, build_scene
 from .ur3e_kinematics import HOME, JOINT_NAMES
 from .ur3e_servo import feedforward_ctrl, servo_gains
@@ -113,8 +113,7 @@ def _settle(scene: Scene, q_start: np.ndarray) -> None:
     scene.set_joint_positions(q_start)
     hinges = physics.bind(part.hinges_y + part.hinges_x)
     damping = hinges.damping.copy()
-    m, l = part.model.masses, part.model.lengths
-    critical = 2 * SETTLE_DAMPING_RATIO * m * l**2 * part.model.natural_frequencies
+    critical = damping_coefficients(part.model, [SETTLE_DAMPING_RATIO] * part.model.n_pendulums)
     hinges.damping = np.concatenate([critical, critical])
     seconds = max(SETTLE_MIN_SECONDS, SETTLE_PERIODS / float(part.model.natural_frequencies.min()))
     mujoco.mj_step(physics.model.ptr, physics.data.ptr, round(seconds / physics.timestep()))

@@ -90,6 +90,16 @@ def second_difference(values: np.ndarray, t: np.ndarray) -> np.ndarray:
     return result
 
 
+@dataclass(frozen=True)
+class BodySamples:
+    """World poses of bodies (ids) at times t: positions (T, B, 3), quaternions (T, B, 4) (w, x, y, z)."""
+
+    t: np.ndarray
+    bodies: list[int]
+    positions: np.ndarray
+    quaternions: np.ndarray
+
+
 def liquid_reaction(
     t: np.ndarray,
     mass: float,

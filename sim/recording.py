@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import os
 import uuid
-from dataclasses import dataclass
 
 import mujoco
 import numpy as np
@@ -23,23 +22,13 @@ import rerun.blueprint as rrb
 
 from sloshtray.identification.files import atomic_path
 
-from .episode_metrics import EpisodeTraces, orientation_errors, position_errors
+from .episode_metrics import BodySamples, EpisodeTraces, orientation_errors, position_errors
 from .recording_scene import WORLD, log_body_poses, log_static_geoms
 
 TIMELINE = "time"
 APPLICATION_ID = "sloshtray"
 # A fixed recording id: two runs with the same inputs write comparable files.
 RECORDING_ID = uuid.UUID("5f1a0e3c-2b7d-4c4e-9a51-51057a7e0001")
-
-
-@dataclass(frozen=True)
-class BodySamples:
-    """World poses of bodies at the recording times: positions (T, B, 3), quaternions (T, B, 4) wxyz."""
-
-    t: np.ndarray
-    bodies: list[int]
-    positions: np.ndarray
-    quaternions: np.ndarray
 
 
 def episode_blueprint() -> rrb.Blueprint:
