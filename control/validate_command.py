@@ -48,7 +48,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--tray-mass", type=float, default=0.3, help="virtual tray mass m_T [kg]")
     parser.add_argument("--pivot-height", type=float, default=0.234, help="L_P [m]")
     parser.add_argument("--control-modes", type=int, default=2, help="N', pendulums the plan knows")
-    parser.add_argument("--fe", choices=MODEL_KINDS, default="axisymmetric", help="FE model kind")
+    parser.add_argument(
+        "--fe",
+        choices=MODEL_KINDS,
+        default=None,
+        help="FE model kind (default: axisymmetric for an axisymmetric container, else 3d)",
+    )
     parser.add_argument("--mesh-size", type=float, default=None, help="FE mesh size [m]")
     parser.add_argument("--alpha", type=float, default=DEFAULT_ALPHA, help="HHT-α in [-1/3, 0]")
     parser.add_argument(
@@ -95,7 +100,8 @@ def run(args: argparse.Namespace) -> int:
         pivot_height=args.pivot_height,
         control_modes=args.control_modes,
     )
-    fe_model = build_fe_model(container, args.fe, mesh_size=args.mesh_size)
+    kind = args.fe or ("axisymmetric" if container.kind == "axisymmetric" else "3d")
+    fe_model = build_fe_model(container, kind, mesh_size=args.mesh_size)
     result = validate_plan(
         model, fe_model, plan, alpha=args.alpha, steps_per_period=args.steps_per_period
     )

@@ -9,6 +9,9 @@ import pytest
 import scipy.linalg as la
 from harmonic_ramp import ramped_sine, steady_amplitude
 
+from sloshtray.control.planner import plan_maneuver
+from sloshtray.control.validation import nrmse
+from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.container import load_container
 from sloshtray.identification.errors import InputError
 from sloshtray.identification.fe_model import build_fe_model
@@ -231,7 +234,28 @@ def test_harmonic_sway_steady_state_reproduces_the_harmonic_analysis(cylinder_fe
     result = simulate_fe_transient(
         model, t, xdd, zero, zero, PIVOT, alpha=0.0, highest_mode=omega, steps_per_period=400
     )
-    in_phase, quadrature = steady_amplitude(result.t, result.force_x, omega, t[-1] - 10 * period)
+    free = tuple(np.sqrt(model.g * model.condensation.eigenvalues[:6]))  # leftovers of the ramp
+    in_phase, quadrature = steady_amplitude(
+        result.t, result.force_x, omega, t[-1] - 10 * period, free=free
+    )
     H_xx = harmonic_response(model, [omega], PIVOT).H_xx[0]
     assert in_phase == pytest.approx(H_xx, rel=1e-3)
     assert abs(quadrature) < 1e-3 * abs(H_xx)
+
+
+def test_3d_and_axisymmetric_transients_agree(cylinder_fe):
+    """The half 3-D model (tetrahedra) and the meridian model, same motion: the upright move."""
+    model = cylinder_model(0.04, 0.05, 3)
+    trajectory = plan_maneuver(model, method="upright").trajectory
+    motion = (trajectory.t, trajectory.xdd_P, trajectory.phi, trajectory.phidd, PIVOT)
+    volume = build_fe_model(load_container("cylinder"), "3d", mesh_size=0.012)
+    axisymmetric = simulate_fe_transient(cylinder_fe, *motion)
+    solid = simulate_fe_transient(volume, *motion)
+    assert np.max(np.abs(solid.points - axisymmetric.points)) < 1e-6
+    for name in ("force_x", "torque_y"):
+        reference = getattr(axisymmetric, name)
+        other = np.interp(axisymmetric.t, solid.t, getattr(solid, name))
+        assert nrmse(reference, other) < 1e-3, name
+    for k in range(2):
+        other = np.interp(axisymmetric.t, solid.t, solid.elevation[:, k])
+        assert nrmse(axisymmetric.elevation[:, k], other) < 2e-3
