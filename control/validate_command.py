@@ -103,7 +103,12 @@ def run(args: argparse.Namespace) -> int:
     kind = args.fe or ("axisymmetric" if container.kind == "axisymmetric" else "3d")
     fe_model = build_fe_model(container, kind, mesh_size=args.mesh_size)
     result = validate_plan(
-        model, fe_model, plan, alpha=args.alpha, steps_per_period=args.steps_per_period
+        model,
+        fe_model,
+        plan,
+        alpha=args.alpha,
+        steps_per_period=args.steps_per_period,
+        progress=sys.stderr.isatty(),
     )
     record = {
         "model": args.model,

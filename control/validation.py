@@ -66,11 +66,13 @@ def validate_plan(
     *,
     alpha: float = DEFAULT_ALPHA,
     steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+    progress: bool = False,
 ) -> Validation:
     """Run the FE transient and the pendulum model on ``plan``'s motion and compare them.
 
     ``fe_model`` is an ``FEModel`` of the container the pendulum model was identified from; ``alpha``
-    and ``steps_per_period`` set the HHT-α integration (:func:`simulate_fe_transient`).
+    and ``steps_per_period`` set the HHT-α integration (:func:`simulate_fe_transient`); ``progress``
+    shows its progress bar.
     """
     traj = plan.trajectory
     period = first_mode_period(model)
@@ -87,6 +89,7 @@ def validate_plan(
         snapshot_times=snapshot_times,
         alpha=alpha,
         steps_per_period=steps_per_period,
+        progress=progress,
     )
     pendulum = pendulum_reactions(
         model, traj.t, traj.xdd_P, traj.phi, traj.phidd, traj.pivot_height

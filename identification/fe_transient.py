@@ -125,12 +125,14 @@ def simulate_fe_transient(
     alpha: float = DEFAULT_ALPHA,
     steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
     highest_mode: float | None = None,
+    progress: bool = False,
 ) -> FETransientResult:
     """Integrate the FE model from rest under the pivot motion ẍ_P(t), φ(t), φ̈(t) [SI units].
 
     The motion samples (any grid) are interpolated onto the integrator's grid; after t[-1] (up to
     ``end_time``, default t[-1]) the container stays where the motion ends, with ẍ_P = φ̈ = 0.
-    ``highest_mode`` [rad/s] overrides :func:`highest_mode_of_interest` for the step.
+    ``highest_mode`` [rad/s] overrides :func:`highest_mode_of_interest` for the step; ``progress``
+    shows a progress bar on stderr.
     """
     t = np.asarray(t, dtype=float)
     xdd_P, phi, phidd = (np.asarray(a, dtype=float) for a in (xdd_P, phi, phidd))
@@ -164,7 +166,7 @@ def simulate_fe_transient(
     integrator = HHTIntegrator(
         model.M_s / g, model.K, loads, dt, alpha=alpha, differential=model.surface_dofs
     )
-    y = integrator.run(inputs, output=output, t0=float(t[0])).y
+    y = integrator.run(inputs, output=output, t0=float(t[0]), progress=progress).y
     pitch = _resample(t, phi, grid)
     n_points = len(points)
     elevation = y[:, 2 : 2 + n_points] + pitch[:, None] * points[:, 0]

@@ -25,12 +25,14 @@ accelerations carry no meaning and are kept at zero.
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
+from tqdm import tqdm
 
 from .errors import InputError
 
@@ -142,10 +144,12 @@ class HHTIntegrator:
         v0: npt.ArrayLike | None = None,
         output: npt.ArrayLike | sp.sparray | None = None,
         t0: float = 0.0,
+        progress: bool = False,
     ) -> HHTResult:
         """Integrate over the load history u (T, m) sampled every Δt; outputs y = C x (C = I if None).
 
         x0, v0 default to rest; the algebraic part of x0 is replaced by its consistent value.
+        ``progress`` shows a tqdm bar on stderr.
         """
         u = np.asarray(u, dtype=float)
         u = u[:, None] if u.ndim == 1 else u
@@ -163,7 +167,9 @@ class HHTIntegrator:
         dt, alpha, beta, gamma = self.dt, self.alpha, self.beta, self.gamma
         K, algebraic = self.K, self.algebraic
         Kx = K @ x
-        for k in range(1, steps):
+        for k in tqdm(
+            range(1, steps), desc="HHT-α", unit="step", disable=not progress, file=sys.stderr
+        ):
             predicted = x + dt * v + dt**2 * (0.5 - beta) * acc
             rhs = (1 + alpha) * (loads[k] - K @ predicted) - alpha * (loads[k - 1] - Kx)
             acc_new = self._effective.solve(rhs)
