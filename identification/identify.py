@@ -29,7 +29,10 @@ from .transfer_data import TransferData, TransferScales
 
 PLOT_POINTS = 150  # the paper's 150 harmonic frequencies (Sect. 5.2), for the plots
 PLOT_RANGE = 1.25  # plots reach this factor above the frequency of interest
-EXCITABLE_FRACTION = 1e-8  # modal sway mass above this fraction of the liquid mass: excitable
+# A mode is excitable when its modal sway mass (or pitch inertia over ℓ²) exceeds this fraction of the
+# liquid mass: well below any real sloshing mode a pendulum model would use (the cylinder's 10th has
+# 6e-5), well above the leakage of other azimuthal orders on a 3-D mesh (~1e-7 on the Martini glass).
+EXCITABLE_FRACTION = 1e-5
 RECIPROCITY_TOLERANCE = 1e-6  # |H_xφ − H_φx| relative to max |H_xφ| before a warning
 
 

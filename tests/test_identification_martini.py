@@ -57,3 +57,14 @@ def test_low_frequency_grid_gives_a_small_singular_value_and_a_warning():
         low = identify("martini", fmax_hz=1.5, use_cache=False)
     assert low.identifiability.smallest < 1e-6
     assert low.grid.frequencies_hz.max() <= 1.5
+
+
+def test_3d_half_model_identifies_the_same_parameters(result):
+    from sloshtray.identification.parameter_vector import parameter_names, theta_of
+
+    solid = identify("martini", fe_model="3d", mesh_size=0.006, use_cache=False)
+    assert solid.model.identification["fe"]["model"] == "3d"
+    axisymmetric, volume = theta_of(result.model), theta_of(solid.model)
+    tolerance = {"m0": 1e-3, "m1": 1e-3, "L1": 1e-3, "m3": 0.03}
+    for name, a, b in zip(parameter_names(3), axisymmetric, volume, strict=True):
+        assert b == pytest.approx(a, rel=tolerance.get(name, 0.01)), name
