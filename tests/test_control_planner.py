@@ -251,6 +251,17 @@ def test_fastest_duration_meets_the_limits(model):
     duration = fastest_duration(model, 0.45, method="tray", max_pitch=0.2, tolerance=1e-3)
     assert plan_maneuver(model, duration=duration).summary["max_pitch"] <= 0.2
     assert plan_maneuver(model, duration=duration - 2e-3).summary["max_pitch"] > 0.2
+    # A caller's check (the robot's joint limits in the episode) is honoured the same way.
+    duration = fastest_duration(
+        model, 0.45, method="zv", feasible=lambda plan: plan.summary["max_acceleration"] < 1.5
+    )
+    assert plan_maneuver(model, method="zv", duration=duration).summary["max_acceleration"] < 1.5
+    assert duration - 2e-3 < fastest_duration(model, 0.45, method="zv", max_acceleration=1.5)
+
+
+def test_untuned_tray_hangs_its_mass_at_the_liquids_centre(plans, model):
+    assert plans["tray-untuned"].tray_length == pytest.approx(model.centre_of_mass_depth)
+    assert plans["tray-untuned"].tray_length == pytest.approx(H / 2)
 
 
 @pytest.mark.parametrize(
