@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 from skfem import Element, FacetBasis, Mesh
+from skfem.mapping import MappingIsoparametric
 
 from .errors import InputError
 
@@ -55,18 +56,32 @@ class LiquidBoundaries:
         )
 
 
-def facet_basis(mesh: Mesh, element: Element, facets: np.ndarray, **kwargs: Any) -> FacetBasis:
-    """``FacetBasis`` on ``facets``; a curved element too distorted for it becomes an InputError.
+class _FacetMapping(MappingIsoparametric):
+    """The isoparametric map, inverted by Newton from the affine (vertex) guess.
 
-    scikit-fem locates facet quadrature points in curved (isoparametric) elements by Newton
-    iterations, which fail on strongly curved coarse elements (e.g. a coarse mesh of a bowl's bottom).
+    scikit-fem starts its inverse at the cube centre and clips to the unit cube, which fails on
+    strongly curved coarse elements (a coarse mesh of a bowl's bottom). Facet points lie in their
+    element, so the straight-sided element's inverse is a close start and Newton converges in a few steps.
     """
-    try:
-        return FacetBasis(mesh, element, facets=facets, **kwargs)
-    except Exception as exc:
-        if "Newton iteration" not in str(exc):
-            raise
+
+    def invF(self, x, tind=None, newton_max_iters=50, newton_tol=1e-12):
+        tind = np.arange(self.mesh.t.shape[1]) if tind is None else tind
+        vertices = self.mesh.p[:, self.mesh.t[: self.dim + 1, tind]]  # (dim, dim + 1, elements)
+        edges = np.moveaxis(vertices[:, 1:] - vertices[:, :1], 2, 0)  # (elements, dim, dim)
+        X = np.einsum("eij,jeq->ieq", np.linalg.inv(edges), x - vertices[:, 0][:, :, None])
+        for _ in range(newton_max_iters):
+            step = np.einsum("ijeq,jeq->ieq", self.invDF(X, tind), x - self.F(X, tind))
+            X = X + step
+            if np.abs(step).max() < newton_tol:
+                return X
         raise InputError(
             "the mesh is too coarse for the curved wall (a curved P2 element is too distorted to "
             "integrate over its faces); use a smaller mesh_size."
-        ) from exc
+        )
+
+
+def facet_basis(mesh: Mesh, element: Element, facets: np.ndarray, **kwargs: Any) -> FacetBasis:
+    """``FacetBasis`` on ``facets``, curved (isoparametric) elements mapped by ``_FacetMapping``."""
+    if not mesh.affine:
+        kwargs.setdefault("mapping", _FacetMapping(mesh, mesh.elem(), mesh.bndelem))
+    return FacetBasis(mesh, element, facets=facets, **kwargs)

@@ -13,6 +13,7 @@ from scipy.sparse import csr_matrix
 from skfem import CellBasis, FacetBasis
 
 from .errors import InputError
+from .fe_boundaries import facet_basis
 
 _NEWTON_STEPS = 8
 _INSIDE_TOLERANCE = 1e-6
@@ -25,11 +26,8 @@ def _reference_vertices(facet_dim: int) -> np.ndarray:
 
 def _facet_basis_at(basis: CellBasis, facet: int, reference: np.ndarray) -> FacetBasis:
     """The basis on one facet, evaluated at one reference point."""
-    return FacetBasis(
-        basis.mesh,
-        basis.elem,
-        facets=np.array([facet]),
-        quadrature=(reference[:, None], np.ones(1)),
+    return facet_basis(
+        basis.mesh, basis.elem, np.array([facet]), quadrature=(reference[:, None], np.ones(1))
     )
 
 
@@ -45,8 +43,8 @@ def free_surface_probe(
             f"free-surface points need {facet_dim} coordinates, got shape {points.shape}."
         )
     corners = _reference_vertices(facet_dim)
-    vertex_basis = FacetBasis(
-        mesh, element, facets=surface_facets, quadrature=(corners, np.ones(facet_dim + 1))
+    vertex_basis = facet_basis(
+        mesh, element, surface_facets, quadrature=(corners, np.ones(facet_dim + 1))
     )
     # (facet_dim, facets, corners)
     vertices = np.asarray(vertex_basis.global_coordinates())[:facet_dim]
@@ -62,14 +60,14 @@ def free_surface_probe(
             raise InputError(f"free-surface point {point.tolist()} lies outside the free surface.")
         reference = local[best]
         for _ in range(_NEWTON_STEPS):
-            facet_basis = _facet_basis_at(basis, surface_facets[best], reference)
-            mapped = np.asarray(facet_basis.global_coordinates())[:facet_dim, 0, 0]
+            point_basis = _facet_basis_at(basis, surface_facets[best], reference)
+            mapped = np.asarray(point_basis.global_coordinates())[:facet_dim, 0, 0]
             if np.abs(mapped - point).max() < 1e-14 * (1 + np.abs(point).max()):
                 break
             reference = reference - inverse[best] @ (mapped - point)
-        values = np.array([np.asarray(phi[0])[0, 0] for phi in facet_basis.basis])
+        values = np.array([np.asarray(phi[0])[0, 0] for phi in point_basis.basis])
         rows.append(np.full(values.size, k))
-        cols.append(facet_basis.element_dofs[:, 0])
+        cols.append(point_basis.element_dofs[:, 0])
         vals.append(values)
     return csr_matrix(
         (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),

@@ -58,3 +58,13 @@ def test_half_model_mesh_must_be_the_upper_half():
     mesh = MeshTet.init_tensor(np.linspace(-1, 1, 3), np.linspace(-1, 1, 3), np.linspace(-1, 0, 2))
     with pytest.raises(InputError, match="y ≥ 0 half"):
         VolumeDiscretisation.of_mesh(mesh, half=True)
+
+
+def test_coarse_curved_elements_are_integrated():
+    # 30 mm elements on the Martini bowl are strongly curved (scikit-fem's own inverse map fails on them).
+    martini = load_container("martini")
+    fe = build_fe_model(martini, "3d", mesh_size=0.03)
+    assert fe.volume == pytest.approx(martini.volume, rel=1e-3)
+    fundamental = model_modes(build_fe_model(martini, mesh_size=0.004), 1)[0].omega
+    assert excited(fe, 5)[0].omega == pytest.approx(fundamental, rel=1e-3)
+    assert harmonic_response(fe, [1.0], 0.0).eta_sway.shape == (1, 2)
