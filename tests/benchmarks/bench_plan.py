@@ -19,7 +19,7 @@ import time
 import numpy as np
 
 from sloshtray.control.maneuvers import METHODS, design, motion
-from sloshtray.control.planner import plan_maneuver
+from sloshtray.control.planner import fastest_duration, plan_maneuver
 from sloshtray.identification.analytic import cylinder_model
 
 REPEATS = 50
@@ -64,6 +64,8 @@ def main() -> None:
     print(f"linear check, {samples} samples x {model.n_pendulums} pendulums:")
     print(f"  first-order hold  {foh * 1e3:6.2f} ms ({foh / samples * 1e9:.0f} ns/sample)")
     print(f"  Hermite hold      {hermite * 1e3:6.2f} ms ({hermite / samples * 1e9:.0f} ns/sample)")
+    fastest = best_of(lambda: fastest_duration(model, 0.45, method="tray", max_pitch=0.2), 5)
+    print(f"fastest_duration (tray, bisection to 1 ms): {fastest * 1e3:.1f} ms")
     goal = 5e-3
     tray = best_of(lambda: design(model, "tray", 0.3, 0.234, 2)) + best_of(
         lambda: motion(model, design(model, "tray", 0.3, 0.234, 2), t, 0.45, 1.6)
