@@ -17,7 +17,7 @@ so the two discretisations are interchangeable.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any, Protocol
 
@@ -58,11 +58,11 @@ class Discretisation(Protocol):
 class FEModel:
     """Matrices, load vectors and reaction functionals of one liquid FE model (SI units)."""
 
-    discretisation: Discretisation
+    discretisation: Discretisation = field(repr=False)
     kind: str  # "axisymmetric" | "3d"
     density: float = DEFAULT_DENSITY
     g: float = DEFAULT_GRAVITY
-    container: Any = None
+    container: Any = field(default=None, repr=False)
     azimuthal_order: int | None = None  # axisymmetric only
     half: bool = False  # 3-D only
 
@@ -130,10 +130,13 @@ class FEModel:
 
     @cached_property
     def wall_points(self) -> np.ndarray:
-        """The default elevation points: the wall on the motion axis, (+x, 0) and (−x, 0) [m]."""
+        """The default elevation points: the wall on the motion axis, (+x, 0) and (−x, 0) [m].
+
+        Taken from the free-surface nodes on y = 0 (all of them if the mesh has none there).
+        """
         points = self.surface_points
         on_axis = np.abs(points[:, 1]) < 1e-9 * float(np.ptp(points[:, 0]))
-        x = points[on_axis, 0]
+        x = points[on_axis, 0] if on_axis.any() else points[:, 0]
         right = float(x.max())
         left = -right if self.kind == "axisymmetric" else float(x.min())
         return np.array([[right, 0.0], [left, 0.0]])
