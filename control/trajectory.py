@@ -6,8 +6,8 @@ frame, with z up and the container origin O (free-surface centre) relative to it
 - vertical motion z_O = L_P (1 − cos φ), the lift of the tray pendulum;
 - horizontal motion x_O along ``direction``: for a tray plan it is chosen so that the lateral specific
   force in the container frame, ẍ_O cos φ − (z̈_O + g) sin φ, is exactly the linear design's
-  ẍ_P − L_P φ̈ − g φ (see ``large_pitch``); this is the pendulum kinematics x_P − L_P sin φ up to
-  terms of third order in φ. Without a tray (L_P = 0) it is x_P itself.
+  ẍ_P − L_P φ̈ − g φ (see ``large_pitch``); it departs from the pendulum kinematics x_P − L_P sin φ
+  by terms of order φ² (< 1 mm for the paper's move). Without a tray (L_P = 0) it is x_P itself.
 The planner's x_P, φ (and derivatives) are the coordinates of the linearised design (21)-(29).
 """
 
