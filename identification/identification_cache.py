@@ -22,7 +22,7 @@ from .model_json import read_model, write_model
 from .pendulum_model import PendulumModel
 
 # Bump when the identification changes what it computes, so old entries are not reused.
-CACHE_VERSION = 5
+CACHE_VERSION = 6
 
 
 def cache_directory() -> Path:

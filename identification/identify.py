@@ -25,14 +25,11 @@ from .identification_cache import IdentificationCache, cache_key
 from .modal_estimate import modal_pendulums, modal_theta
 from .pendulum_fit import fit_pendulum_model, pendulum_lengths
 from .pendulum_model import PendulumModel
+from .sloshing_modes import EXCITABLE_THRESHOLD, model_modes
 from .transfer_data import TransferData, TransferScales
 
 PLOT_POINTS = 150  # the paper's 150 harmonic frequencies (Sect. 5.2), for the plots
 PLOT_RANGE = 1.25  # plots reach this factor above the frequency of interest
-# A mode is excitable when its modal sway mass (or pitch inertia over ℓ²) exceeds this fraction of the
-# liquid mass: well below any real sloshing mode a pendulum model would use (the cylinder's 10th has
-# 6e-5), well above the leakage of other azimuthal orders on a 3-D mesh (~1e-7 on the Martini glass).
-EXCITABLE_FRACTION = 1e-5
 RECIPROCITY_TOLERANCE = 1e-6  # |H_xφ − H_φx| relative to max |H_xφ| before a warning
 
 
@@ -181,19 +178,16 @@ def _identify(
 ) -> IdentificationResult:
     n = settings.n_pendulums
     fe = build_fe_model(container, model=settings.fe_model, mesh_size=settings.mesh_size)
-    modal = modal_pendulums(fe)
-    sway_excited = modal.masses > EXCITABLE_FRACTION * container.liquid_mass
-    # the transfer functions peak at every mode sway or pitch excites; pendulums need sway
-    excitable = sway_excited | (
-        modal.pitch_inertias > EXCITABLE_FRACTION * container.liquid_mass * scales.length**2
-    )
-    if np.count_nonzero(sway_excited) < n:
+    modes = model_modes(fe, fe.condensation.eigenvalues.size)  # the `modes` command's definitions
+    frequencies = np.array([mode.frequency_hz for mode in modes])
+    excitable = np.array([mode.excitable for mode in modes])  # the transfer functions peak there
+    sway_excited = np.array([mode.sway_participation > EXCITABLE_THRESHOLD for mode in modes])
+    if np.count_nonzero(sway_excited) < n:  # a pendulum needs sway (the 45° cone has one such mode)
         raise InputError(
-            f"Sway excites only {np.count_nonzero(sway_excited)} of the {excitable.size} FE modes "
+            f"Sway excites only {np.count_nonzero(sway_excited)} of the {len(modes)} FE modes "
             f"computed, fewer than the {n} pendulums asked for; ask for at most "
             f"{np.count_nonzero(sway_excited)}."
         )
-    frequencies = modal.frequencies_hz
     peaks = frequencies[excitable]
     pendulum_frequencies = frequencies[sway_excited][:n]
     if settings.frequencies_hz is not None:
@@ -202,9 +196,10 @@ def _identify(
         grid = automatic_grid(peaks, pendulum_frequencies[-1], fmax_hz=settings.fmax_hz)
     data = _fe_data(fe, grid, pivot_height, frequencies, excitable)
     lengths = pendulum_lengths(2 * np.pi * pendulum_frequencies, container.g)
+    modal_masses, modal_hinges = modal_pendulums(fe)
     modal_start = modal_theta(
-        modal.masses[sway_excited][:n],
-        modal.hinge_depths[sway_excited][:n],
+        modal_masses[sway_excited][:n],
+        modal_hinges[sway_excited][:n],
         lengths,
         container.liquid_mass,
         container.centre_of_mass_depth,

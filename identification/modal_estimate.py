@@ -2,9 +2,9 @@
 SLSQP fit and a second starting point for it.
 
 With M_s-orthonormal modes φ_n (λ_n = ω_n²/g) and the condensed sway load b (= force_x) and torque
-t (= torque_y about the free-surface centre O), the FE transfer functions have the poles
+t (= torque_y about the free-surface centre O), the FE transfer functions near the pole ω_n are
 
-    H_xx ≈ ρ ω⁴ (φ_n·b)² / (g λ_n (ω_n² − ω²)) ...,  H_xφ(O)/H_xx → (φ_n·t)/(φ_n·b)  at ω → ω_n,
+    H_xx ≈ ρ g ω² (φ_n·b)² / (ω_n² − ω²),      H_xφ(O) ≈ ρ g ω² (φ_n·b)(φ_n·t) / (ω_n² − ω²),
 
 and the pendulum model's residues (9a)-(9b) at L_P = 0 are m_n ω_n⁴ and −m_n ω_n⁴ L_n, so
 
@@ -16,43 +16,24 @@ the liquid's; its inertia is left at zero.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from .fe_model import FEModel
 
 
-@dataclass(frozen=True)
-class ModalPendulums:
-    """Per non-zero FE mode (ascending): frequency, modal mass, hinge depth, modal pitch inertia.
+def modal_pendulums(fe: FEModel) -> tuple[np.ndarray, np.ndarray]:
+    """Masses m_n [kg] and hinge depths L_n [m] of all non-zero FE modes, ascending in frequency.
 
-    A mode that sway does not excite has its mass at round-off and a meaningless hinge depth (NaN
-    or huge); ``pitch_inertias`` = ρ(φ_n·t)²/λ_n [kg m²] tells whether pitch excites it.
+    A mode that sway does not excite has m_n at round-off and a meaningless L_n (NaN or huge).
     """
-
-    frequencies_hz: np.ndarray
-    masses: np.ndarray  # [kg]
-    hinge_depths: np.ndarray  # [m]
-    pitch_inertias: np.ndarray  # [kg m²], about the free-surface centre
-
-
-def modal_pendulums(fe: FEModel) -> ModalPendulums:
-    """The modal route for every non-zero mode of an FE model."""
     condensation = fe.condensation
     keep = ~condensation.zero_modes
-    eigenvalues = condensation.eigenvalues[keep]
     loads = np.column_stack([fe.force_x, fe.torque_y(0.0)])
     participation = condensation.modal_loads(loads)[keep]
     force, torque = participation[:, 0], participation[:, 1]
     with np.errstate(divide="ignore", invalid="ignore"):
         hinge_depths = -torque / force
-    return ModalPendulums(
-        frequencies_hz=np.sqrt(fe.g * eigenvalues) / (2 * np.pi),
-        masses=fe.density * force**2 / eigenvalues,
-        hinge_depths=hinge_depths,
-        pitch_inertias=fe.density * torque**2 / eigenvalues,
-    )
+    return fe.density * force**2 / condensation.eigenvalues[keep], hinge_depths
 
 
 def modal_theta(

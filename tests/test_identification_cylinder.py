@@ -78,11 +78,9 @@ def test_modal_route_agrees_with_the_fit(result, liquid_mass):
     from sloshtray.identification.modal_estimate import modal_pendulums
 
     fe = build_fe_model(load_container("cylinder"), mesh_size=0.002)
-    modal = modal_pendulums(fe)
+    masses, hinges = modal_pendulums(fe)
     analytic_masses = analytic.cylinder_pendulum_masses(R, H, 3, liquid_mass)
-    assert np.allclose(modal.masses[:3], analytic_masses, rtol=1e-3)
-    assert np.allclose(
-        modal.hinge_depths[:3], analytic.cylinder_hinge_depths(R, H, 3), rtol=0, atol=1e-5
-    )
+    assert np.allclose(masses[:3], analytic_masses, rtol=1e-3)
+    assert np.allclose(hinges[:3], analytic.cylinder_hinge_depths(R, H, 3), rtol=0, atol=1e-5)
     # the SLSQP fit lands near the modal masses of the modes it represents best
-    assert np.allclose(result.model.masses[:2], modal.masses[:2], rtol=0.01)
+    assert np.allclose(result.model.masses[:2], masses[:2], rtol=0.01)
