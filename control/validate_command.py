@@ -19,8 +19,7 @@ from sloshtray.identification.fe_transient import DEFAULT_ALPHA, DEFAULT_STEPS_P
 from sloshtray.identification.files import atomic_output
 from sloshtray.identification.model_source import is_model_file, load_model
 
-from .maneuvers import METHODS
-from .planner import plan_maneuver
+from .plan_options import add_plan_arguments, plan_from_arguments, plan_options
 from .validation import validate_plan
 from .validation_plot import plot_snapshots, plot_validation
 
@@ -42,12 +41,7 @@ _REPORTED = (
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """MODEL, the plan options of ``sloshtray plan``, the FE settings and the outputs."""
     parser.add_argument("model", metavar="MODEL", help="container preset/file or model JSON")
-    parser.add_argument("--method", choices=METHODS, default="tray")
-    parser.add_argument("--distance", type=float, default=0.45, help="[m]")
-    parser.add_argument("--duration", type=float, default=1.6, help="[s]")
-    parser.add_argument("--tray-mass", type=float, default=0.3, help="virtual tray mass m_T [kg]")
-    parser.add_argument("--pivot-height", type=float, default=0.234, help="L_P [m]")
-    parser.add_argument("--control-modes", type=int, default=2, help="N', pendulums the plan knows")
+    add_plan_arguments(parser)
     parser.add_argument(
         "--fe",
         choices=MODEL_KINDS,
@@ -91,15 +85,7 @@ def run(args: argparse.Namespace) -> int:
             "identified (content hash differs).",
             file=sys.stderr,
         )
-    plan = plan_maneuver(
-        model,
-        method=args.method,
-        distance=args.distance,
-        duration=args.duration,
-        tray_mass=args.tray_mass,
-        pivot_height=args.pivot_height,
-        control_modes=args.control_modes,
-    )
+    plan = plan_from_arguments(model, args)
     kind = args.fe or ("axisymmetric" if container.kind == "axisymmetric" else "3d")
     fe_model = build_fe_model(container, kind, mesh_size=args.mesh_size)
     result = validate_plan(
@@ -113,12 +99,7 @@ def run(args: argparse.Namespace) -> int:
     record = {
         "model": args.model,
         "container": container.name,
-        "method": args.method,
-        "distance": args.distance,
-        "duration": args.duration,
-        "tray_mass": args.tray_mass,
-        "pivot_height": args.pivot_height,
-        "control_modes": args.control_modes,
+        **plan_options(args),
         **{k: float(v) if isinstance(v, float) else v for k, v in result.metrics.items()},
     }
     for key, label, unit in _REPORTED:
