@@ -3,8 +3,8 @@
 Lifecycle: build (glass part + UR3e scene) → IK (the plan's container poses become tool targets, mink
 tracks them; a plan beyond the UR3e's limits is refused with a sentence naming joint and time) →
 reset (the robot at the start configuration, settled under the payload with the pendulums at rest)
-→ per physics step: the servo reference interpolated from the IK samples, with velocity feed-forward
-→ collect traces → metrics. The container pose handed to the robot is the planner's exact pose
+→ per physics step: the servo reference interpolated from the IK samples, with velocity and
+model-based torque feed-forward → collect traces → metrics. The container pose handed to the robot is the planner's exact pose
 (``Trajectory.container_origin``/``container_rotation``: pitch, tray lift, and at large pitch the
 horizontal path that keeps the linear design's forcing), placed on the task line.
 """
@@ -47,6 +47,7 @@ class EpisodeOptions:
     damping_ratios: tuple[float, ...] | None = None
     glass: GlassOptions = field(default_factory=GlassOptions)
     pose_rate: float = 50.0  # [Hz] body poses kept for the 3-D recording (0: none)
+    torque_feedforward: bool = True  # model-based servo feed-forward (see payload_feedforward)
 
 
 @dataclass
@@ -107,10 +108,44 @@ def check_joint_speeds(joints: JointTrajectory, limits: np.ndarray) -> float:
     return float(ratio[k, joint])
 
 
-def _settle(scene: Scene, q_start: np.ndarray) -> None:
+def payload_feedforward(
+    scene: Scene, joints: JointTrajectory, trajectory: Trajectory
+) -> np.ndarray:
+    """Servo torques (T, 6) [N m] that the reference motion needs beyond the servo's own terms.
+
+    Inverse dynamics of the composed scene (arm, glass, liquid) along the IK samples, with the
+    pendulums on the plan's predicted angles, minus the link weights that the robot already
+    compensates (actuatorgravcomp): like a UR controller that knows its payload. Sent as a position
+    offset τ/kp on top of the velocity feed-forward.
+    """
+    physics, part = scene.physics, scene.part
+    m = physics.model.ptr
+    data = mujoco.MjData(m)
+    robot = physics.bind(scene.joints)
+    hinges = physics.bind(part.hinges_y)
+    dt = float(joints.t[1] - joints.t[0])
+    qdd = np.gradient(joints.qd, dt, axis=0)
+    angles = _resample(trajectory.t, trajectory.angles, joints.t)
+    rates = _resample(trajectory.t, trajectory.angle_rates, joints.t)
+    angle_accelerations = np.gradient(rates, dt, axis=0)
+    torques = np.empty((joints.t.size, 6))
+    for k in range(joints.t.size):
+        data.qpos[robot.qposadr], data.qvel[robot.dofadr] = joints.q[k], joints.qd[k]
+        data.qacc[robot.dofadr] = qdd[k]
+        data.qpos[hinges.qposadr], data.qvel[hinges.dofadr] = angles[k], rates[k]
+        data.qacc[hinges.dofadr] = angle_accelerations[k]
+        mujoco.mj_inverse(m, data)
+        torques[k] = (data.qfrc_inverse - data.qfrc_gravcomp)[robot.dofadr]
+    return torques
+
+
+def _settle(scene: Scene, q_start: np.ndarray, hold_torque: np.ndarray) -> None:
     """Hold q_start while the arm sags under the payload and the (damped) pendulums come to rest."""
     physics, part = scene.physics, scene.part
     scene.set_joint_positions(q_start)
+    actuators = physics.bind(scene.actuators)
+    kp, _ = servo_gains(physics.model.ptr, actuators.element_id)
+    actuators.ctrl = q_start + hold_torque / kp
     hinges = physics.bind(part.hinges_y + part.hinges_x)
     damping = hinges.damping.copy()
     critical = damping_coefficients(part.model, [SETTLE_DAMPING_RATIO] * part.model.n_pendulums)
@@ -149,10 +184,24 @@ def run_episode(
     speed_ratio = check_joint_speeds(joints, joint_speed_limits(ik_model))
     ik_seconds = time.perf_counter() - ik_start
 
+    feedforward_start = time.perf_counter()
+    if options.torque_feedforward:
+        torques = payload_feedforward(scene, joints, trajectory)
+    else:
+        torques = np.zeros_like(joints.q)
+    feedforward_seconds = time.perf_counter() - feedforward_start
+
     physics_start = time.perf_counter()
-    _settle(scene, joints.q[0])
+    _settle(scene, joints.q[0], torques[0])
     traces, bodies, torque_ratio = _simulate(
-        scene, joints, positions, rotations, substeps, placement.direction, options.pose_rate
+        scene,
+        joints,
+        torques,
+        positions,
+        rotations,
+        substeps,
+        placement.direction,
+        options.pose_rate,
     )
     physics_seconds = time.perf_counter() - physics_start
 
@@ -175,6 +224,7 @@ def run_episode(
     timings = {
         "build": build_seconds,
         "ik": ik_seconds,
+        "feedforward": feedforward_seconds,
         "physics": physics_seconds,
         "metrics": metrics_seconds,
     }
@@ -196,6 +246,7 @@ def rotation_matrices(quaternions: np.ndarray) -> np.ndarray:
 def _simulate(
     scene: Scene,
     joints: JointTrajectory,
+    torques: np.ndarray,
     target_positions: np.ndarray,
     target_rotations: np.ndarray,
     substeps: int,
@@ -217,7 +268,10 @@ def _simulate(
     t = m.opt.timestep * np.arange(rows)
     q_ref = _resample(joints.t, joints.q, t)
     control = np.zeros((rows, m.nu))
-    control[:, actuator_ids] = feedforward_ctrl(kp, kv, q_ref, _resample(joints.t, joints.qd, t))
+    qd_ref = _resample(joints.t, joints.qd, t)
+    control[:, actuator_ids] = (
+        feedforward_ctrl(kp, kv, q_ref, qd_ref) + _resample(joints.t, torques, t) / kp
+    )
 
     state_spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
     initial = np.empty(mujoco.mj_stateSize(m, state_spec))

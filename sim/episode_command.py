@@ -70,6 +70,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--direction", type=_floats, default=None, help="x,y of the motion")
     parser.add_argument("--damping", type=_floats, default=None, help="ζ per pendulum, comma list")
     parser.add_argument("--wall-thickness", type=float, default=GlassOptions.wall_thickness)
+    parser.add_argument(
+        "--no-feedforward",
+        action="store_true",
+        help="servos with velocity feed-forward only (no model-based torque feed-forward)",
+    )
     parser.add_argument("--rrd", metavar="FILE", help="write the rerun recording")
     parser.add_argument("--json", metavar="FILE", help="write the metrics as one flat JSON record")
 
@@ -105,6 +110,7 @@ def run(args: argparse.Namespace) -> int:
         damping_ratios=None if args.damping is None else tuple(args.damping),
         glass=GlassOptions(wall_thickness=args.wall_thickness),
         pose_rate=50.0 if args.rrd else 0.0,
+        torque_feedforward=not args.no_feedforward,
     )
     result = run_episode(
         model,

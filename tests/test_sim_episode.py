@@ -81,8 +81,9 @@ def test_linear_model_driven_by_mujoco_motion_reproduces_the_angles(which, reque
 def test_tracking_and_speed_are_reported_within_limits(tray, upright):
     for record in (tray, upright):
         assert 0 < record["max_joint_speed_ratio"] < 1
-        assert record["max_tracking_error_mm"] < 1.0
-        assert record["max_orientation_error_mrad"] < 5.0
+        # With the model-based feed-forward the servos track to the UR3e's repeatability (±0.03 mm).
+        assert record["max_tracking_error_mm"] < 0.1
+        assert record["max_orientation_error_mrad"] < 0.5
         assert record["sim_seconds"] > 1.6 + 3 * 0.3  # the hold covers three first-mode periods
     assert tray["max_pitch"] > 0.1 > upright["max_pitch"]
 

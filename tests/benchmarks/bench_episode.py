@@ -3,7 +3,8 @@
 Run: python tests/benchmarks/bench_episode.py   (not collected by pytest)
 Task: the user's main job, the Martini glass on the paper's maneuver (tray, 0.45 m in 1.6 s, then three
 first-mode periods of hold), control at 500 Hz, physics at 1 kHz. Stages: build (glass mesh, MJCF
-composition, compile), IK (mink, 2 iterations per control sample), physics (settling + the rollout of
+composition, compile), IK (mink, 2 iterations per control sample), feed-forward (inverse dynamics at
+every control sample), physics (settling + the rollout of
 the whole episode + body poses for the 3-D view), metrics (elevation, linear check), recording (rerun
 logging and writing the .rrd). Figures are the best of a few runs (least disturbed by the machine).
 Goal (issue 5): at least 50x real time without recording and 20x with.
@@ -65,12 +66,12 @@ def one_episode(record: bool, folder: Path) -> dict[str, float]:
 
 
 def main() -> None:
-    stages = ("build", "ik", "physics", "metrics", "recording")
+    stages = ("build", "ik", "feedforward", "physics", "metrics", "recording")
     with tempfile.TemporaryDirectory() as folder:
         one_episode(True, Path(folder))  # warm-up: imports, identification cache, JIT-free but cold
         print(
             f"{'':14}"
-            + "".join(f"{s:>11}" for s in stages)
+            + "".join(f"{s:>13}" for s in stages)
             + f"{'total':>10}{'RTF sim':>9}"
             + f"{'RTF all':>9}"
         )
@@ -83,7 +84,7 @@ def main() -> None:
             label = "with .rrd" if record else "no recording"
             print(
                 f"{label:14}"
-                + "".join(f"{best[s] * 1e3:9.1f}ms" for s in stages)
+                + "".join(f"{best[s] * 1e3:11.1f}ms" for s in stages)
                 + f"{total:9.2f}s{sim / simulation:8.1f}x{sim / total:8.1f}x"
             )
     print(
