@@ -6,12 +6,15 @@ a = (ẍ_P + (z − L_P) φ̈, 0, −x φ̈), so the wall condition ∂p/∂n = 
 
     K p + (1/g) M_s p̈ = ρ ẍ_P(t) · sway_load + ρ φ̈(t) · pitch_load(L_P)
 
-(DESIGN.md signs). M_s is singular: only the free-surface DOFs carry mass, the others are quasi-static.
-:class:`HHTIntegrator` integrates the system as the index-1 DAE it is; that is HHT-α on the exact
-condensation onto the free surface (see its docstring), so the numerical damping acts on the sloshing
-modes only and damps just the ones the step does not resolve. The step gives ``steps_per_period``
-steps to the highest mode of interest: by default the third sloshing mode that sway or pitch excites
-(the paper's model keeps three; Sect. 5.3).
+(DESIGN.md signs). M_s is singular: only the free-surface DOFs carry mass, the others are quasi-static,
+so this is an index-1 DAE. Applied to it, HHT-α keeps the interior constraint exact at every step and
+is therefore exactly HHT-α on the free-surface condensation (:mod:`hht_integrator`): the numerical
+damping acts on the sloshing modes only, and damps just the ones the step does not resolve. Two
+routes compute that same scheme: "condensed" (default) integrates the decoupled surface modes of
+``model.condensation`` and adds the interior's quasi-static share to each output, a few microseconds
+a step; "direct" steps the sparse DAE itself (one sparse solve a step), for meshes too large for the
+dense condensation. The step gives ``steps_per_period`` steps to the highest mode of interest: by
+default the third sloshing mode that sway or pitch excites (the paper's model keeps three, Sect. 5.3).
 
 Outputs per step: the liquid's force F_x and torque M_y about P (eq. 5; dynamic pressure only, so no
 static torque), and the relative surface elevation Δη = p/(ρg) + x φ (Sect. 5.4) at chosen points
@@ -33,7 +36,7 @@ from .hht_integrator import HHTIntegrator, time_step
 from .sloshing_modes import model_modes
 
 DEFAULT_ALPHA = -0.05  # slight numerical damping (ρ∞ = 0.905)
-DEFAULT_STEPS_PER_PERIOD = 32
+DEFAULT_STEPS_PER_PERIOD = 128  # of the 3rd mode: 32 a period up to 4x its frequency
 DEFAULT_MODES_OF_INTEREST = 3
 RELEVANT_PARTICIPATION = 1e-4  # relative to the largest participation factor
 _SNAPSHOT_ANGLES = 48  # azimuthal resolution of axisymmetric snapshots
@@ -111,6 +114,39 @@ def _resample(t: np.ndarray, values: np.ndarray, t_new: np.ndarray) -> np.ndarra
     return np.where(t_new <= t[-1], spline(np.minimum(t_new, t[-1])), values[-1])
 
 
+def _condensed_run(
+    model: FEModel,
+    loads: np.ndarray,
+    functionals: sp.csr_matrix,
+    inputs: np.ndarray,
+    dt: float,
+    alpha: float,
+    progress: bool,
+    which: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """HHT-α on the condensed modes: outputs (T, l) and the surface pressures p_S at steps ``which``.
+
+    With M_SS-orthonormal surface modes φ_n (λ_n = ω_n²/g) the condensed system decouples into
+    q̈_n/g + λ_n q_n = φ_n·f̃(t); a functional c then reads cᵀp = Σ (φ_n·c̃) q_n + s_c·u(t), its
+    quasi-static part s_c coming from the interior (the identity of ``fe_condensation``). The surface
+    pressures are p_S = Σ φ_n q_n. The constant-pressure (zero) mode of a 3-D model carries no sway
+    or pitch load and is left out.
+    """
+    condensation = model.condensation
+    keep = ~condensation.zero_modes
+    lam = condensation.eigenvalues[keep]
+    modal_loads = condensation.modal_loads(loads)[keep]  # (k, 2)
+    modal_outputs = condensation.modal_loads(functionals.T.toarray())[keep]  # (k, l)
+    static = condensation.transfer(functionals.T.toarray(), loads, [0.0])[0]  # (l, 2)
+    static -= modal_outputs.T @ (modal_loads / lam[:, None])
+    count = lam.size
+    integrator = HHTIntegrator(
+        sp.identity(count) / model.g, sp.diags_array(lam), modal_loads, dt, alpha=alpha
+    )
+    q = integrator.run(inputs, progress=progress).y  # (T, k) modal coordinates
+    return q @ modal_outputs + inputs @ static.T, q[which] @ condensation.modes[:, keep].T
+
+
 def simulate_fe_transient(
     model: FEModel,
     t: npt.ArrayLike,
@@ -125,6 +161,7 @@ def simulate_fe_transient(
     alpha: float = DEFAULT_ALPHA,
     steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
     highest_mode: float | None = None,
+    route: str = "condensed",
     progress: bool = False,
 ) -> FETransientResult:
     """Integrate the FE model from rest under the pivot motion ẍ_P(t), φ(t), φ̈(t) [SI units].
@@ -132,7 +169,10 @@ def simulate_fe_transient(
     The motion samples (any grid) are interpolated onto the integrator's grid; after t[-1] (up to
     ``end_time``, default t[-1]) the container stays where the motion ends, with ẍ_P = φ̈ = 0.
     ``highest_mode`` [rad/s] overrides :func:`highest_mode_of_interest` for the step; ``progress``
-    shows a progress bar on stderr.
+    shows a progress bar on stderr. ``route``: "condensed" integrates the free-surface modal
+    coordinates of the exact condensation (``model.condensation``), "direct" the full sparse DAE;
+    both are the same HHT-α scheme and agree to round-off (see the module docstring). The direct
+    route avoids the dense condensation, for large 3-D meshes (give ``highest_mode`` there too).
     """
     t = np.asarray(t, dtype=float)
     xdd_P, phi, phidd = (np.asarray(a, dtype=float) for a in (xdd_P, phi, phidd))
@@ -151,28 +191,34 @@ def simulate_fe_transient(
     dt = (end_time - t[0]) / steps
     grid = t[0] + dt * np.arange(steps + 1)
     rho, g = model.density, model.g
-    loads = np.column_stack([model.sway_load, model.pitch_load(pivot_height)])
     inputs = rho * np.column_stack([_resample(t, xdd_P, grid), _resample(t, phidd, grid)])
     points = model.wall_points if points is None else np.atleast_2d(np.asarray(points, float))
     snapshot_xy, snapshot_map = snapshot_operator(model)
-    output = sp.vstack(
+    loads = np.column_stack([model.sway_load, model.pitch_load(pivot_height)])
+    functionals = sp.vstack(
         [
             sp.csr_matrix(model.force_x[None, :]),
             sp.csr_matrix(model.torque_y(pivot_height)[None, :]),
             model.elevation_operator(points) / (rho * g),
-            snapshot_map / (rho * g),
         ]
     ).tocsr()
-    integrator = HHTIntegrator(
-        model.M_s / g, model.K, loads, dt, alpha=alpha, differential=model.surface_dofs
-    )
-    y = integrator.run(inputs, output=output, t0=float(t[0]), progress=progress).y
-    pitch = _resample(t, phi, grid)
-    n_points = len(points)
-    elevation = y[:, 2 : 2 + n_points] + pitch[:, None] * points[:, 0]
     which = np.unique(np.searchsorted(grid, np.asarray(snapshot_times, float).ravel() - dt / 2))
     which = which[which <= steps]
-    snapshots = y[which, 2 + n_points :] + pitch[which, None] * snapshot_xy[:, 0]
+    if route == "condensed":
+        y, surface = _condensed_run(model, loads, functionals, inputs, dt, alpha, progress, which)
+        snapshots = surface @ snapshot_map[:, model.surface_dofs].T / (rho * g)
+    elif route == "direct":
+        integrator = HHTIntegrator(
+            model.M_s / g, model.K, loads, dt, alpha=alpha, differential=model.surface_dofs
+        )
+        output = sp.vstack([functionals, snapshot_map / (rho * g)]).tocsr()
+        y = integrator.run(inputs, output=output, progress=progress).y
+        y, snapshots = y[:, : functionals.shape[0]], y[which, functionals.shape[0] :]
+    else:
+        raise InputError(f"route must be 'condensed' or 'direct', not {route!r}.")
+    pitch = _resample(t, phi, grid)
+    elevation = y[:, 2:] + pitch[:, None] * points[:, 0]
+    snapshots = snapshots + pitch[which, None] * snapshot_xy[:, 0]
     return FETransientResult(
         t=grid,
         force_x=y[:, 0],

@@ -259,3 +259,16 @@ def test_3d_and_axisymmetric_transients_agree(cylinder_fe):
     for k in range(2):
         other = np.interp(axisymmetric.t, solid.t, solid.elevation[:, k])
         assert nrmse(axisymmetric.elevation[:, k], other) < 2e-3
+
+
+def test_condensed_and_direct_routes_are_the_same_scheme(cylinder_fe):
+    """HHT-α on the sparse DAE equals HHT-α on the condensed surface modes (module docstring)."""
+    trajectory = plan_maneuver(cylinder_model(0.04, 0.05, 3), method="tray").trajectory
+    motion = (trajectory.t, trajectory.xdd_P, trajectory.phi, trajectory.phidd, PIVOT)
+    runs = [
+        simulate_fe_transient(cylinder_fe, *motion, alpha=-0.1, snapshot_times=[0.8], route=route)
+        for route in ("condensed", "direct")
+    ]
+    for name in ("force_x", "torque_y", "elevation", "snapshots"):
+        condensed, direct = (getattr(run, name) for run in runs)
+        assert np.max(np.abs(condensed - direct)) < 1e-9 * np.max(np.abs(direct)), name

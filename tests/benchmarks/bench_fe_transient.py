@@ -1,8 +1,9 @@
 """Benchmark: FE transient of the paper's maneuver (Martini, tray, 0.45 m in 1.6 s) plus 2 s of settling.
 
 Wall times of the axisymmetric and the 3-D FE model, split into model build (mesh + assembly), the
-mode analysis that fixes the time step, and the HHT-α integration itself. Goal: under 5 s
-axisymmetric. Run: ``python tests/benchmarks/bench_fe_transient.py [--mesh-size M] [--mesh-size-3d M]``.
+mode analysis that fixes the time step (it builds the condensation), and the HHT-α integration by the
+default condensed route; then the direct (sparse DAE) route for comparison, with the largest force
+difference between the two. Goal: under 5 s axisymmetric. Run: ``python tests/benchmarks/bench_fe_transient.py [--mesh-size M] [--mesh-size-3d M]``.
 """
 
 from __future__ import annotations
@@ -30,17 +31,19 @@ def bench(kind: str, mesh_size: float | None) -> dict[str, float]:
     built = time.perf_counter()
     omega = highest_mode_of_interest(fe_model)
     analysed = time.perf_counter()
-    result = simulate_fe_transient(
-        fe_model,
+    motion = (
         trajectory.t,
         trajectory.xdd_P,
         trajectory.phi,
         trajectory.phidd,
         trajectory.pivot_height,
-        end_time=trajectory.duration + SETTLING,
-        highest_mode=omega,
     )
+    settings = {"end_time": trajectory.duration + SETTLING, "highest_mode": omega}
+    result = simulate_fe_transient(fe_model, *motion, **settings)
     done = time.perf_counter()
+    direct = simulate_fe_transient(fe_model, *motion, **settings, route="direct")
+    direct_done = time.perf_counter()
+    difference = np.abs(direct.force_x - result.force_x).max() / np.abs(result.force_x).max()
     return {
         "dofs": fe_model.n_dofs,
         "surface_dofs": len(fe_model.surface_dofs),
@@ -50,6 +53,8 @@ def bench(kind: str, mesh_size: float | None) -> dict[str, float]:
         "modes_s": analysed - built,
         "integrate_s": done - analysed,
         "total_s": done - start,
+        "direct_integrate_s": direct_done - done,
+        "direct_vs_condensed": float(difference),
         "peak_elevation_mm": 1e3 * float(np.abs(result.elevation).max()),
     }
 
