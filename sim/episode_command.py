@@ -41,7 +41,8 @@ _PRINTED = (
     ("max_joint_speed_ratio", "peak joint speed / UR3e limit", ""),
     ("max_torque_ratio", "peak joint torque / UR3e limit", ""),
     ("embedding_rms", "MuJoCo vs linear model (RMS)", ""),
-    ("real_time_factor", "real-time factor", "x"),
+    ("physics_real_time_factor", "real-time factor, physics", "x"),
+    ("real_time_factor", "real-time factor, with IK", "x"),
 )
 
 
