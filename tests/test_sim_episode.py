@@ -18,6 +18,7 @@ from sloshtray.control.planner import plan_maneuver
 from sloshtray.identification.container import load_container
 from sloshtray.identification.errors import InputError
 from sloshtray.identification.model_source import load_model
+from sloshtray.sim.cli import main
 from sloshtray.sim.episode import EpisodeOptions, run_episode, steps_per_sample
 from sloshtray.sim.glass_part import build_glass_part
 from sloshtray.sim.scene import build_scene
@@ -138,3 +139,15 @@ def test_physics_rate_must_be_a_whole_multiple_of_the_control_rate():
     assert steps_per_sample(1.6 / 801, 1000.0) == 2  # the planner's grid, rounded to end the move
     with pytest.raises(InputError, match="--physics-rate 750"):
         steps_per_sample(0.002, 750.0)
+
+
+@pytest.mark.parametrize(
+    ("option", "named"),
+    [(["--damping", "0.1"], "--damping"), (["--physics-rate", "750"], "--physics-rate")],
+)
+def test_the_command_refuses_bad_input_with_status_2_and_no_files(tmp_path, capsys, option, named):
+    rrd, record = tmp_path / "out.rrd", tmp_path / "out.json"
+    status = main(["episode", "martini", *option, "--rrd", str(rrd), "--json", str(record)])
+    assert status == 2
+    assert named in capsys.readouterr().err
+    assert not list(tmp_path.iterdir())
