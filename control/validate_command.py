@@ -56,6 +56,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=DEFAULT_STEPS_PER_PERIOD,
         help="time steps per period of the highest mode of interest",
     )
+    parser.add_argument(
+        "--route",
+        choices=("condensed", "direct"),
+        default="condensed",
+        help="integrate the condensed surface modes (fast) or the sparse DAE (large meshes)",
+    )
     parser.add_argument("--json", metavar="FILE", help="write the metrics as one flat JSON record")
     parser.add_argument("--plot", metavar="FILE", help="force, torque and elevation (Fig. 9)")
     parser.add_argument("--snapshots", metavar="FILE", help="surface elevation snapshots (Fig. 10)")
@@ -94,6 +100,7 @@ def run(args: argparse.Namespace) -> int:
         plan,
         alpha=args.alpha,
         steps_per_period=args.steps_per_period,
+        route=args.route,
         progress=sys.stderr.isatty(),
     )
     record = {

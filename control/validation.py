@@ -66,13 +66,14 @@ def validate_plan(
     *,
     alpha: float = DEFAULT_ALPHA,
     steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+    route: str = "condensed",
     progress: bool = False,
 ) -> Validation:
     """Run the FE transient and the pendulum model on ``plan``'s motion and compare them.
 
-    ``fe_model`` is an ``FEModel`` of the container the pendulum model was identified from; ``alpha``
-    and ``steps_per_period`` set the HHT-α integration (:func:`simulate_fe_transient`); ``progress``
-    shows its progress bar.
+    ``fe_model`` is an ``FEModel`` of the container the pendulum model was identified from;
+    ``alpha``, ``steps_per_period`` and ``route`` set the HHT-α integration
+    (:func:`simulate_fe_transient`); ``progress`` shows its progress bar.
     """
     traj = plan.trajectory
     period = first_mode_period(model)
@@ -89,6 +90,7 @@ def validate_plan(
         snapshot_times=snapshot_times,
         alpha=alpha,
         steps_per_period=steps_per_period,
+        route=route,
         progress=progress,
     )
     pendulum = pendulum_reactions(
