@@ -24,7 +24,7 @@ from sloshtray.identification.model_source import load_model
 from .episode import EpisodeOptions, run_episode
 from .episode_metrics import surface_elevation
 from .glass_part import GlassOptions
-from .recording import write_recording
+from .recording import FreeSurface, write_recording
 from .ur3e_kinematics import JOINT_NAMES
 from .workspace import TaskPlacement
 
@@ -128,8 +128,21 @@ def run(args: argparse.Namespace) -> int:
         assert result.bodies is not None
         elevation = surface_elevation(model, result.traces)
         physics_model = result.scene.physics.model.ptr
+        surface = None
+        if model.elevation is not None:
+            surface = FreeSurface(
+                body=result.scene.part.glass.full_identifier,
+                radius=container.free_surface_radius,
+                points=model.elevation.points,
+            )
         write_recording(
-            args.rrd, physics_model, result.traces, elevation, list(JOINT_NAMES), result.bodies
+            args.rrd,
+            physics_model,
+            result.traces,
+            elevation,
+            list(JOINT_NAMES),
+            result.bodies,
+            surface,
         )
         record["recording_seconds"] = time.perf_counter() - recording_start
     record["command_seconds"] = time.perf_counter() - started

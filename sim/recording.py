@@ -1,7 +1,8 @@
 """The rerun recording of an episode: 3-D scene, joints, slosh, liquid reaction and tracking errors.
 
 Entity tree (the layout): ``/world`` holds the bodies (robot links, glass, pendulum masses, each with
-its world pose over time) and the planned and actual container paths; ``/joints/commanded/<joint>``
+its world pose over time), the liquid's free surface in the glass, and the planned and actual
+container paths; ``/joints/commanded/<joint>``
 and ``/joints/actual/<joint>`` the joint angles [rad]; ``/slosh/phi_<i>`` MuJoCo's pendulum angles
 [rad] and ``/slosh/elevation/<k>`` the surface elevation [mm] at the model's points;
 ``/forces/force/<axis>`` [N] and ``/forces/torque/<axis>`` [N m] the liquid's reaction on the container,
@@ -14,6 +15,7 @@ from __future__ import annotations
 
 import os
 import uuid
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
@@ -23,7 +25,7 @@ import rerun.blueprint as rrb
 from sloshtray.identification.files import atomic_path
 
 from .episode_metrics import BodySamples, EpisodeTraces, orientation_errors, position_errors
-from .recording_scene import WORLD, log_body_poses, log_static_geoms
+from .recording_scene import WORLD, body_entity, log_body_poses, log_static_geoms
 
 TIMELINE = "time"
 APPLICATION_ID = "sloshtray"
@@ -59,6 +61,58 @@ def _series(
     )
 
 
+@dataclass(frozen=True)
+class FreeSurface:
+    """The liquid's free surface drawn in the container body: its radius [m] and the elevation points.
+
+    The surface is drawn as a plane through the mean elevation, tilted by the slope between the two
+    elevation points furthest apart along x (the wall points on the motion axis): the first mode's
+    shape, at true scale.
+    """
+
+    body: str  # full MJCF name of the container body, e.g. "glass/glass"
+    radius: float
+    points: np.ndarray  # (P, 2) (x, y) of the model's elevation points [m]
+
+
+def _log_free_surface(
+    rec: rr.RecordingStream,
+    model: mujoco.MjModel,
+    surface: FreeSurface,
+    t: np.ndarray,
+    elevation: np.ndarray,
+    pose_times: np.ndarray,
+) -> None:
+    body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, surface.body)
+    entity = f"{body_entity(model, body)}/free_surface"
+    theta = np.linspace(0.0, 2 * np.pi, 49)[:-1]
+    rim = surface.radius * np.column_stack([np.cos(theta), np.sin(theta), 0 * theta])
+    vertices = np.vstack([[0.0, 0.0, 0.0], rim])
+    triangles = [[0, 1 + k, 1 + (k + 1) % theta.size] for k in range(theta.size)]
+    rec.log(
+        f"{entity}/disk",
+        rr.Mesh3D(
+            vertex_positions=vertices, triangle_indices=triangles, albedo_factor=[60, 140, 230, 150]
+        ),
+        static=True,
+    )
+    a, b = int(np.argmax(surface.points[:, 0])), int(np.argmin(surface.points[:, 0]))
+    if a == b:
+        return
+    eta = np.column_stack([np.interp(pose_times, t, elevation[:, k]) for k in (a, b)])
+    slope = (eta[:, 0] - eta[:, 1]) / (surface.points[a, 0] - surface.points[b, 0])
+    half = -0.5 * np.arctan(slope)  # rotation about +y lowers +x for a positive angle
+    quaternions = np.column_stack([0 * half, np.sin(half), 0 * half, np.cos(half)])  # x, y, z, w
+    rec.send_columns(
+        entity,
+        indexes=[rr.TimeColumn(TIMELINE, duration=pose_times)],
+        columns=rr.Transform3D.columns(
+            translation=np.column_stack([0 * half, 0 * half, eta.mean(axis=1)]),
+            quaternion=quaternions,
+        ),
+    )
+
+
 def log_episode(
     rec: rr.RecordingStream,
     model: mujoco.MjModel,
@@ -66,6 +120,7 @@ def log_episode(
     elevation: np.ndarray,
     joint_names: list[str],
     bodies: BodySamples,
+    surface: FreeSurface | None = None,
 ) -> None:
     """Log one episode into ``rec``: static geometry first, then every trace as a column."""
     rec.log(WORLD, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
@@ -73,6 +128,8 @@ def log_episode(
     log_body_poses(
         rec, model, bodies.bodies, bodies.t, bodies.positions, bodies.quaternions, TIMELINE
     )
+    if surface is not None:
+        _log_free_surface(rec, model, surface, traces.t, elevation, bodies.t)
     rec.log(
         f"{WORLD}/paths/planned",
         rr.LineStrips3D([traces.target_position], colors=[[80, 160, 255]], radii=[0.0015]),
@@ -113,11 +170,12 @@ def write_recording(
     elevation: np.ndarray,
     joint_names: list[str],
     bodies: BodySamples,
+    surface: FreeSurface | None = None,
 ) -> None:
     """Write the episode's .rrd file (whole or not at all), with its blueprint."""
     rec = rr.RecordingStream(APPLICATION_ID, recording_id=RECORDING_ID, send_properties=False)
     with atomic_path(path) as tmp:
         rec.save(tmp, default_blueprint=episode_blueprint())
-        log_episode(rec, model, traces, elevation, joint_names, bodies)
+        log_episode(rec, model, traces, elevation, joint_names, bodies, surface)
         rec.flush()
         rec.disconnect()

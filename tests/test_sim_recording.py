@@ -97,12 +97,13 @@ def test_the_3d_scene_has_robot_glass_pendulums_and_paths(run, chunks):
     poses = round(record["sim_seconds"] * POSE_RATE) + 1
     moving = ["shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link", "wrist_2_link"]
     moving += ["wrist_3_link", "glass-glass"]
-    moving += [f"glass-pendulum_{i}" for i in (1, 2, 3)]
+    moving += [*(f"glass-pendulum_{i}" for i in (1, 2, 3)), "glass-glass/free_surface"]
     for body in moving:
         assert abs(rows[f"/world/bodies/{body}"] - poses) <= 1, body
     assert "/world/bodies/base" in static  # welded to the world: one static pose
     assert {"/world/paths/planned", "/world/paths/actual"} <= static
     assert any(path.startswith("/world/bodies/glass-glass/geom_") for path in static)
+    assert "/world/bodies/glass-glass/free_surface/disk" in static
     assert len(reader.blueprints()) == 1
 
 
