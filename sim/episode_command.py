@@ -87,7 +87,8 @@ def run(args: argparse.Namespace) -> int:
     container = load_container(container_spec(args.model, model.container))
     if container.kind != "axisymmetric":
         raise InputError(
-            f"episode needs an axisymmetric glass; {container.name!r} is {container.kind}"
+            f"The episode needs an axisymmetric glass; container {container.name!r} is a "
+            f"{container.kind}."
         )
     placement = TaskPlacement.from_options(args.start, args.direction, args.distance)
     plan = plan_maneuver(
