@@ -23,6 +23,8 @@ from skfem import MeshTet2, MeshTri2
 from .container import Container
 from .errors import InputError, SloshtrayError
 from .gmsh_session import gmsh_model
+from .surface_cut import half_body
+from .surface_mesh import SurfaceMesh
 
 # Default element size as a fraction of the container's characteristic length, tuned on the FE model:
 # meridian 0.01 gives the 30 lowest sloshing frequencies converged to 1e-5 (P2 error ~h^4); volume 0.073
@@ -69,10 +71,9 @@ def volume_mesh(
 ) -> MeshTet2:
     """P2 tetrahedra of the liquid body; with ``half`` only y ≥ 0, its y = 0 face named 'symmetry'."""
     size = _checked_size(mesh_size, container, "volume")
-    if half and container.kind == "mesh":
-        raise InputError(
-            f"half = True is not available for the mesh container {container.name!r}; mesh it whole"
-        )
+    body = container.surface
+    if body is not None and half:
+        body = half_body(body, container.name)
     with _gmsh_model(size):
         occ = gmsh.model.occ
         if container.kind == "axisymmetric":
@@ -90,7 +91,8 @@ def volume_mesh(
                 occ.addBox(-lx / 2, -ly / 2, -h, lx, ly, h)
             occ.synchronize()
         else:
-            _add_discrete_body(container)
+            assert body is not None
+            _add_discrete_body(body)
         return _generate(dim=3, half=half, size=size)
 
 
@@ -147,10 +149,8 @@ def _add_meridian_surface(container: Container, plane: str) -> int:
     return occ.addPlaneSurface([occ.addCurveLoop(curves)])
 
 
-def _add_discrete_body(container: Container) -> None:
+def _add_discrete_body(surface: SurfaceMesh) -> None:
     """The closed surface as gmsh discrete patches (split at sharp edges) bounding one volume."""
-    surface = container.surface
-    assert surface is not None
     patch = gmsh.model.addDiscreteEntity(2)
     n = len(surface.points)
     gmsh.model.mesh.addNodes(2, patch, np.arange(1, n + 1), surface.points.ravel())

@@ -1,4 +1,4 @@
-"""Cutting a container's inner surface at a fill level: the liquid body of a ``mesh`` container.
+"""Cutting a triangulated surface by a plane: a container's inside at a fill level, or a half body.
 
 The surface (the container's inside, open at the rim or closed by a lid) is clipped by the plane
 z = z_cut: triangles below are kept, crossing ones are split exactly on the plane, and the cut loops are
@@ -7,21 +7,40 @@ clipped triangles edge for edge). Vertices within a tolerance of the plane are s
 the cut is ambiguous (the plane grazes a vertex or runs along a face, or the surface is open below
 it) it is refused with an InputError rather than guessed.
 
+The same clip and cap give the y ≥ 0 half of a symmetric body (``half_body``) for the half model.
 Volume and first moment below the plane need no cap: with z measured from the plane, the divergence
 theorem on ∮ z n_z dA (and ∮ z²/2 n_z dA) gets no contribution from the cap at z = 0.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import gmsh
 import numpy as np
 
 from .errors import InputError
 from .gmsh_session import gmsh_model
+from .surface_mesh import SurfaceMesh
+
+
+@dataclass(frozen=True)
+class Plane:
+    """How error messages name a cutting plane: the input field, the plane, what to do."""
+
+    field: str
+    name: str
+    advice: str
+
+
+FILL = Plane("fill_height", "fill level", "choose a slightly different fill")
+SYMMETRY = Plane("half", "symmetry plane y = 0", "mesh this container whole")
+# (x, y, z) -> (x, z, -y), a rotation: the half y >= 0 becomes the part "below" z' = 0
+_Y_DOWN = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])
 
 
 def clip_below(
-    points: np.ndarray, triangles: np.ndarray, z_cut: float, tol: float
+    points: np.ndarray, triangles: np.ndarray, z_cut: float, tol: float, plane: Plane = FILL
 ) -> tuple[np.ndarray, np.ndarray]:
     """Vertices and outward triangles of the part of the surface below z_cut (open along the cut)."""
     points = points.copy()
@@ -31,8 +50,7 @@ def clip_below(
     sign = np.sign(s).astype(int)[triangles]
     if np.any(np.all(sign == 0, axis=1)):
         raise InputError(
-            f"fill_height: the fill level z = {z_cut:g} runs along a flat face of the surface; "
-            "choose a slightly different fill"
+            f"{plane.field}: the {plane.name} runs along a flat face of the surface; {plane.advice}"
         )
     kept = [triangles[sign.max(axis=1) <= 0]]
     new_points: list[np.ndarray] = []
@@ -105,16 +123,39 @@ def rim_level(points: np.ndarray, triangles: np.ndarray) -> float:
 
 
 def cut_surface(
-    points: np.ndarray, triangles: np.ndarray, z_cut: float, label: str
+    points: np.ndarray, triangles: np.ndarray, z_cut: float, label: str, plane: Plane = FILL
 ) -> tuple[np.ndarray, np.ndarray]:
     """The closed surface of the body below z_cut: clipped (outward) surface plus a flat cap."""
-    points, kept = clip_below(points, triangles, z_cut, cut_tolerance(points))
-    loops = _cut_loops(points, kept, z_cut, label)
+    points, kept = clip_below(points, triangles, z_cut, cut_tolerance(points), plane)
+    loops = _cut_loops(points, kept, z_cut, label, plane)
     cap_points, cap_triangles = _triangulate_loops(points, loops, label)
     all_points = np.vstack([points, cap_points])
     normals_z = _normals_z(all_points, cap_triangles)
     cap_triangles[normals_z < 0] = cap_triangles[normals_z < 0, ::-1]
     return all_points, np.vstack([kept, cap_triangles])
+
+
+def half_body(surface: SurfaceMesh, label: str) -> SurfaceMesh:
+    """The y ≥ 0 half of a body symmetric about the plane y = 0, closed by its symmetry face.
+
+    Symmetry is checked through its consequences: the centroid on y = 0 and half the volume.
+    """
+    volume, centroid = surface.volume_and_centroid()
+    size = float(np.max(np.ptp(surface.points, axis=0)))
+    if abs(centroid[1]) > 1e-6 * size:
+        raise InputError(
+            f"half: the surface {label!r} is not symmetric about the plane y = 0 "
+            f"(its centroid lies at y = {centroid[1]:g} m); mesh it whole"
+        )
+    rotated = surface.points @ _Y_DOWN.T
+    points, triangles = cut_surface(rotated, surface.triangles, 0.0, label, SYMMETRY)
+    half = SurfaceMesh.from_arrays(points @ _Y_DOWN, triangles, label)
+    if abs(2 * half.volume_and_centroid()[0] - volume) > 1e-6 * volume:
+        raise InputError(
+            f"half: the surface {label!r} is not symmetric about the plane y = 0 (its halves hold "
+            "different volumes); mesh it whole"
+        )
+    return half
 
 
 def _normals_z(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
@@ -123,24 +164,24 @@ def _normals_z(points: np.ndarray, triangles: np.ndarray) -> np.ndarray:
 
 
 def _cut_loops(
-    points: np.ndarray, triangles: np.ndarray, z_cut: float, label: str
+    points: np.ndarray, triangles: np.ndarray, z_cut: float, label: str, plane: Plane
 ) -> list[list[int]]:
     """The closed loops of vertex indices along which the clipped surface is open (on the plane)."""
     directed = np.vstack([triangles[:, [0, 1]], triangles[:, [1, 2]], triangles[:, [2, 0]]])
     reverse = {(int(b), int(a)) for a, b in directed}
     rim = [(int(a), int(b)) for a, b in directed if (int(a), int(b)) not in reverse]
     if not rim:
-        raise InputError(f"fill_height: the surface {label!r} lies wholly below the fill level")
+        raise InputError(f"{plane.field}: the surface {label!r} lies wholly below the {plane.name}")
     if np.any(points[np.array(rim).ravel(), 2] != z_cut):
         raise InputError(
-            f"mesh: the surface {label!r} is open below the fill level, or not consistently oriented"
+            f"mesh: the surface {label!r} is open below the {plane.name}, or not consistently oriented"
         )
     successor: dict[int, int] = {}
     for a, b in rim:
         if a in successor:
             raise InputError(
-                f"fill_height: the fill level touches the surface {label!r} at a single point "
-                f"({points[a, 0]:g}, {points[a, 1]:g}); choose a slightly different fill"
+                f"{plane.field}: the {plane.name} touches the surface {label!r} at a single point "
+                f"({points[a, 0]:g}, {points[a, 1]:g}); {plane.advice}"
             )
         successor[a] = b
     loops = []

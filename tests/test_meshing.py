@@ -10,6 +10,7 @@ from test_containers import write_cup
 
 from sloshtray.identification.container import load_container
 from sloshtray.identification.errors import InputError
+from sloshtray.identification.gmsh_session import gmsh_model
 from sloshtray.identification.meshing import default_mesh_size, meridian_mesh, volume_mesh
 
 
@@ -71,7 +72,9 @@ def test_volume_mesh_converges_for_the_cylinder():
     assert 2 * half == pytest.approx(c.volume, rel=2e-6)
 
 
-@pytest.mark.parametrize(("name", "half"), [("box", False), ("box", True), ("box-mesh", False)])
+@pytest.mark.parametrize(
+    ("name", "half"), [("box", False), ("box", True), ("box-mesh", False), ("box-mesh", True)]
+)
 def test_volume_mesh_is_exact_for_flat_walls(name, half):
     c = load_container(name)
     mesh = volume_mesh(c, 0.02, half=half)
@@ -140,8 +143,12 @@ def test_meshing_is_deterministic_and_leaves_gmsh_as_found():
     assert not gmsh.isInitialized()
     gmsh.initialize(readConfigFiles=False, interruptible=False)
     try:
-        meridian_mesh(c, 0.01)
-        assert gmsh.isInitialized()
+        gmsh.model.add("someone-else")
+        gmsh.option.setNumber("Mesh.MeshSizeMax", 0.5)
+        with gmsh_model({}):  # nested sessions (a half body is capped while meshing) are safe
+            meridian_mesh(c, 0.01)
+        assert gmsh.isInitialized() and gmsh.model.getCurrent() == "someone-else"
+        assert gmsh.option.getNumber("Mesh.MeshSizeMax") == 0.5
     finally:
         gmsh.finalize()
 
@@ -159,8 +166,6 @@ def test_default_mesh_size_and_bad_requests(tmp_path):
         meridian_mesh(c, -1.0)
     with pytest.raises(InputError, match="axisymmetric"):
         meridian_mesh(load_container("box"), 0.01)
-    with pytest.raises(InputError, match="half"):
-        volume_mesh(load_container("box-mesh"), 0.02, half=True)
 
 
 def test_volume_mesh_of_a_cut_container_surface(tmp_path):
@@ -174,3 +179,20 @@ def test_volume_mesh_of_a_cut_container_surface(tmp_path):
     # gmsh remeshes the curved facetted wall on its own reparametrisation: close, not exact
     assert volume.assemble(tet_basis(mesh)) == pytest.approx(c.volume, rel=5e-4)
     assert np.allclose(facet_nodes(mesh, "free_surface")[2], 0.0, atol=1e-15)
+
+
+def test_half_model_of_a_surface_mesh(tmp_path):
+    """The cut cup (symmetric about y = 0) halves; an off-centre body is refused."""
+    write_cup(tmp_path)
+    (tmp_path / "c.toml").write_text(
+        'name = "cup"\nkind = "mesh"\nmesh = "cup.stl"\nfill_height = 0.03\n'
+    )
+    c = load_container(tmp_path / "c.toml")
+    mesh = volume_mesh(c, 0.012, half=True)
+    assert_tags_complete(mesh, ["free_surface", "wall", "symmetry"])
+    assert np.min(mesh.p[1]) > -1e-12
+    assert 2 * volume.assemble(tet_basis(mesh)) == pytest.approx(c.volume, rel=5e-4)
+    stl = (tmp_path / "cup.stl").read_text()
+    (tmp_path / "cup.stl").write_text(stl.replace("vertex 0.0 0.0 0.0", "vertex 0.0 0.01 -0.01"))
+    with pytest.raises(InputError, match="symmetric"):
+        volume_mesh(load_container(tmp_path / "c.toml"), 0.012, half=True)
