@@ -158,6 +158,11 @@ def axisymmetric_orders(
     container: Container, mesh_size: float | None = None
 ) -> Callable[[int], FEModel]:
     """Mesh and assemble the meridian section once; the result builds the FE model of any order m ≥ 0."""
+    if container.kind != "axisymmetric":
+        raise InputError(
+            f"container {container.name!r} is of kind {container.kind!r}, which has no axisymmetric "
+            "FE model: use the 3-D model (model='3d', on the command line --model 3d)."
+        )
     forms = MeridianForms.of_mesh(meridian_mesh(container, mesh_size))
 
     def of_order(azimuthal_order: int) -> FEModel:
