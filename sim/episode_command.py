@@ -67,7 +67,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--hold", type=float, default=None, help="[s] rest after the move")
     parser.add_argument("--sample-rate", type=float, default=500.0, help="control rate [Hz]")
     parser.add_argument("--physics-rate", type=float, default=1000.0, help="physics rate [Hz]")
-    parser.add_argument("--start", type=_floats, default=None, help="x,y,z of the start [m]")
+    parser.add_argument(
+        "--start",
+        type=_floats,
+        default=None,
+        help="x,y,z of the container origin at the start [m] (write --start=-0.2,0.3,0.25 when "
+        "the first value is negative)",
+    )
     parser.add_argument("--direction", type=_floats, default=None, help="x,y of the motion")
     parser.add_argument("--damping", type=_floats, default=None, help="ζ per pendulum, comma list")
     parser.add_argument("--wall-thickness", type=float, default=GlassOptions.wall_thickness)
