@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from typing import Any
 
 from .container import load_container
@@ -68,7 +69,13 @@ def run(args: argparse.Namespace) -> int:
     if args.count <= 0:
         raise InputError(f"--count must be a whole number ≥ 1, not {args.count}.")
     container = load_container(args.container)
-    modes = compute_modes(container, count=args.count, model=args.model, mesh_size=args.mesh_size)
+    modes = compute_modes(
+        container,
+        count=args.count,
+        model=args.model,
+        mesh_size=args.mesh_size,
+        progress=sys.stderr.isatty(),
+    )
     print(f"{container.name}: {len(modes)} sloshing modes ({args.model} FE model)")
     print(format_table(modes))
     if args.json:

@@ -12,9 +12,12 @@ above the n-th frequency found; each (m, n) counts once, as in a symmetric half 
 
 from __future__ import annotations
 
+import itertools
+import sys
 from dataclasses import dataclass
 
 import numpy as np
+from tqdm import tqdm
 
 from .container import Container
 from .errors import InputError
@@ -97,8 +100,12 @@ def compute_modes(
     count: int = 30,
     model: str = "axisymmetric",
     mesh_size: float | None = None,
+    progress: bool = False,
 ) -> list[SloshingMode]:
-    """The ``count`` lowest sloshing modes of the container's liquid, ascending in frequency."""
+    """The ``count`` lowest sloshing modes of the container's liquid, ascending in frequency.
+
+    ``progress`` shows a tqdm bar (one step per azimuthal order) on stderr.
+    """
     check_model_kind(model)
     if isinstance(count, bool) or int(count) != count or count <= 0:
         raise InputError(f"count must be a whole number ≥ 1, got {count!r}.")
@@ -107,13 +114,11 @@ def compute_modes(
         return model_modes(build_fe_model(container, "3d", mesh_size, half=True), count)
     of_order = axisymmetric_orders(container, mesh_size)
     found: list[SloshingMode] = []
-    order = 0
-    while True:
-        modes = model_modes(of_order(order), count)
-        if not modes:
-            break
-        if len(found) >= count and modes[0].omega > found[count - 1].omega:
-            break
-        found = sorted(found + modes, key=lambda mode: mode.omega)
-        order += 1
+    with tqdm(desc="azimuthal orders", unit="order", disable=not progress, file=sys.stderr) as bar:
+        for order in itertools.count():
+            modes = model_modes(of_order(order), count)
+            bar.update()
+            if not modes or (len(found) >= count and modes[0].omega > found[count - 1].omega):
+                break
+            found = sorted(found + modes, key=lambda mode: mode.omega)
     return found[:count]
