@@ -189,15 +189,22 @@ def build_fe_model(
 
     ``model``: "axisymmetric" (meridian section, one azimuthal order m; m = 1 is what sway and pitch
     excite) or "3d" (tetrahedra; ``half`` uses the xz-symmetric half where the container has that
-    symmetry: a surface-mesh container is always modelled whole). ``mesh_size`` [m] defaults to the
-    meshing module's size for the model.
+    symmetry: a surface-mesh body that is not symmetric about y = 0 is modelled whole, see
+    ``FEModel.half``). ``mesh_size`` [m] defaults to the meshing module's size for the model.
     """
     check_model_kind(model)
     if model == "axisymmetric":
         order = check_azimuthal_order(azimuthal_order)
         return axisymmetric_orders(container, mesh_size)(order)
-    half = bool(half) and container.kind != "mesh"
-    discretisation = VolumeDiscretisation.of_mesh(volume_mesh(container, mesh_size, half), half)
+    half = bool(half)
+    try:
+        mesh = volume_mesh(container, mesh_size, half)
+    except InputError:
+        if not (half and container.kind == "mesh"):
+            raise
+        half = False  # the body has no xz symmetry
+        mesh = volume_mesh(container, mesh_size, half)
+    discretisation = VolumeDiscretisation.of_mesh(mesh, half)
     return FEModel(
         discretisation,
         kind=model,

@@ -18,10 +18,15 @@ def excited(fe: FEModel, count: int):
     return [mode for mode in model_modes(fe, count) if mode.excitable]
 
 
-def test_box_modes_along_x_match_the_rectangular_tank():
-    box = load_container("box")
+@pytest.mark.parametrize(
+    "preset", ["box", "box-mesh"]
+)  # box sizes, or the same tank as an STL body
+def test_box_modes_along_x_match_the_rectangular_tank(preset):
+    box = load_container(preset)
     length, depth = box.free_surface_size[0], box.fill_height
-    modes = excited(build_fe_model(box, "3d"), 20)[:2]
+    fe = build_fe_model(box, "3d")
+    assert fe.half
+    modes = excited(fe, 20)[:2]
     omega = np.array([mode.omega for mode in modes])
     masses = np.array([mode.effective_mass for mode in modes])
     assert np.abs(omega / analytic.box_frequencies(length, depth, 2) - 1).max() < 1e-2
