@@ -6,6 +6,7 @@ The model travels to the workers as its JSON record, so it is identified (or rea
 
 from __future__ import annotations
 
+import multiprocessing
 import sys
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -33,7 +34,10 @@ def _local_results(
             for point in points:
                 yield evaluate_point(model_record, point, options)
         return
-    with ProcessPoolExecutor(max_workers=workers, initializer=_single_threaded) as pool:
+    # Fresh interpreters, not forks: a fork of a process with threads (a dask client, gmsh's lock,
+    # BLAS pools) can inherit a held lock and hang.
+    context = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(workers, mp_context=context, initializer=_single_threaded) as pool:
         futures = [pool.submit(evaluate_point, model_record, p, options) for p in points]
         try:
             for future in as_completed(futures):

@@ -97,3 +97,20 @@ def test_invalid_json_text_names_the_file_and_line(tmp_path):
     path.write_text('{"schema": \n oops}')
     with pytest.raises(InputError, match=r"broken\.json.*line 2"):
         read_model(path)
+
+
+def test_written_files_are_whole_and_readable_like_plain_files(model, tmp_path):
+    import os
+    import stat
+
+    from sloshtray.identification.files import atomic_output
+
+    write_model(model, tmp_path / "model.json")
+    mode = stat.S_IMODE((tmp_path / "model.json").stat().st_mode)
+    umask = os.umask(0)
+    os.umask(umask)
+    assert mode == 0o666 & ~umask
+    with pytest.raises(RuntimeError), atomic_output(tmp_path / "half.json") as handle:
+        handle.write("{")
+        raise RuntimeError("crash while writing")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["model.json"]

@@ -100,7 +100,7 @@ def test_killed_command_line_sweep_resumes(model, tmp_path):
     process.kill()
     process.wait()
     before = out.read_text().count("\n") - 1 if out.exists() else 0
-    result = subprocess.run(command, capture_output=True, text=True, check=True)
+    result = subprocess.run(command, capture_output=True, text=True, check=True, timeout=120)
     assert f"{36 - before} computed, {before} already" in result.stderr
     assert len(by_key(read_rows(out))) == 36
 
