@@ -1,6 +1,7 @@
 """The ``sloshtray`` command line: one entry point, one module per subcommand.
 
-Each command module defines ``NAME``, ``HELP``, ``add_arguments(parser)`` and ``run(args) -> int``.
+Each command module defines ``NAME``, ``HELP``, ``add_arguments(parser)`` and ``run(args) -> int``,
+and is listed in :data:`COMMANDS` under its ``NAME``.
 The entry point lives in ``sim`` because it is the one part allowed to import all the others.
 Bad input raises :class:`InputError`; it is printed as one sentence and the exit status is 2.
 """
@@ -16,27 +17,40 @@ from threadpoolctl import threadpool_limits
 
 from sloshtray.identification.errors import InputError
 
-COMMAND_MODULES: tuple[str, ...] = (
-    "sloshtray.identification.modes_command",
-    "sloshtray.control.plan_command",
-    "sloshtray.identification.identify_command",
-    "sloshtray.sim.replay_command",
-    "sloshtray.control.validate_command",
-    "sloshtray.sim.episode_command",
-    "sloshtray.sim.sweep_command",
-)
+COMMANDS: dict[str, str] = {
+    "modes": "sloshtray.identification.modes_command",
+    "identify": "sloshtray.identification.identify_command",
+    "plan": "sloshtray.control.plan_command",
+    "episode": "sloshtray.sim.episode_command",
+    "validate": "sloshtray.control.validate_command",
+    "sweep": "sloshtray.sim.sweep_command",
+    "replay": "sloshtray.sim.replay_command",
+}
+"""Subcommand name -> its module, in the order ``sloshtray --help`` lists them (the pipeline's)."""
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every available subcommand."""
+def _chosen_command(argv: Sequence[str]) -> str | None:
+    """The subcommand named on the command line, if any: the first word that is not an option."""
+    first = next((word for word in argv if not word.startswith("-")), None)
+    return first if first in COMMANDS else None
+
+
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """The argument parser; with ``only``, just that subcommand's module is imported.
+
+    Importing a command pulls in its stack (MuJoCo, gmsh, scikit-fem, rerun), so a command imports
+    only what it runs; the full list (for ``--help``) imports them all.
+    """
     parser = argparse.ArgumentParser(
         prog="sloshtray",
         description="Serve a water-filled Martini glass with a UR3e, fast, without sloshing.",
     )
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for module_name in COMMAND_MODULES:
+    for name, module_name in COMMANDS.items():
+        if only is not None and name != only:
+            continue
         module = importlib.import_module(module_name)
-        sub = subparsers.add_parser(module.NAME, help=module.HELP, description=module.HELP)
+        sub = subparsers.add_parser(name, help=module.HELP, description=module.HELP)
         module.add_arguments(sub)
         sub.set_defaults(run=module.run)
     return parser
@@ -44,7 +58,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; returns the exit status (2 for bad input)."""
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(_chosen_command(argv))
     args = parser.parse_args(argv)
     if not hasattr(args, "run"):
         parser.print_help()
