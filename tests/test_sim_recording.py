@@ -8,8 +8,10 @@ from __future__ import annotations
 
 import collections
 import json
+import os
 import shutil
 import subprocess
+import sys
 
 import pytest
 import rerun as rr
@@ -107,8 +109,12 @@ def test_the_3d_scene_has_robot_glass_pendulums_and_paths(run, chunks):
     assert len(reader.blueprints()) == 1
 
 
-@pytest.mark.skipif(shutil.which("rerun") is None, reason="the rerun CLI is not on PATH")
+# rerun-sdk installs its CLI beside the interpreter, whether or not that folder is on PATH.
+RERUN = shutil.which("rerun", path=os.path.dirname(sys.executable)) or shutil.which("rerun")
+
+
+@pytest.mark.skipif(RERUN is None, reason="rerun-sdk's CLI is not installed beside python")
 def test_rerun_verifies_the_file(run):
     _, rrd, _ = run
-    result = subprocess.run(["rerun", "rrd", "verify", str(rrd)], capture_output=True, text=True)
+    result = subprocess.run([RERUN, "rrd", "verify", str(rrd)], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
