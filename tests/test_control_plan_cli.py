@@ -11,9 +11,8 @@ from sloshtray.sim import cli
 
 
 @pytest.fixture
-def main(monkeypatch):
-    monkeypatch.setattr(cli, "COMMAND_MODULES", ("sloshtray.control.plan_command",))
-    return cli.main
+def main():
+    return cli.main  # a command imports only its own module
 
 
 @pytest.fixture(scope="module")
