@@ -31,9 +31,10 @@ def points_per_second(
 
 
 def main() -> None:
-    plan_masses = [0.1 + 0.1 * k for k in range(20)]
-    plan_durations = [1.2 + 0.05 * k for k in range(10)]
-    sim_masses, sim_durations = [0.3, 0.6, 1.0, 2.0], [1.6, 2.0]
+    # Enough points that the workers' start-up (a fresh interpreter each, ~1-2 s) is amortised.
+    plan_masses = [0.1 + 0.05 * k for k in range(40)]
+    plan_durations = [1.2 + 0.04 * k for k in range(25)]
+    sim_masses, sim_durations = [0.3, 0.45, 0.6, 0.8, 1.0, 1.5, 2.0, 3.0], [1.6, 1.8, 2.0, 2.2]
     for label, options, masses, durations in (
         ("plan-only", SweepOptions(), plan_masses, plan_durations),
         ("--sim", SweepOptions(sim=True), sim_masses, sim_durations),
