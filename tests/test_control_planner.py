@@ -19,6 +19,7 @@ from sloshtray.control.tray_system import tray_system
 from sloshtray.control.tray_tuning import tune_tray_length
 from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.errors import InputError
+from sloshtray.identification.model_source import load_model
 
 R, H = 0.04, 0.05
 METHODS = ("tray", "tray-untuned", "upright", "zv", "zvd", "waiter")
@@ -293,7 +294,6 @@ def test_tray_system_sign_of_the_liquid_moment(model):
 
 
 def test_martini_tray_beats_the_baselines():
-    load_model = pytest.importorskip("sloshtray.identification.model_source").load_model
     martini = load_model("martini")
     tray = plan_maneuver(martini, method="tray")
     assert tray.summary["tray_length_roots"] == [tray.tray_length]
