@@ -16,11 +16,17 @@ from .maneuvers import METHODS
 from .planner import Plan, plan_maneuver
 
 
-def add_plan_arguments(parser: argparse.ArgumentParser) -> None:
-    """--method, --distance, --duration, --tray-mass, --pivot-height, --control-modes."""
+def add_plan_arguments(parser: argparse.ArgumentParser, *, fastest_help: str | None = None) -> None:
+    """--method, --distance, --duration, --tray-mass, --pivot-height, --control-modes.
+
+    With ``fastest_help``, also ``--fastest`` (that help text), mutually exclusive with --duration.
+    """
     parser.add_argument("--method", choices=METHODS, default="tray", help="planning method (tray)")
     parser.add_argument("--distance", type=float, default=0.45, help="move length [m] (0.45)")
-    parser.add_argument("--duration", type=float, default=1.6, help="move duration [s] (1.6)")
+    timing = parser.add_mutually_exclusive_group() if fastest_help else parser
+    timing.add_argument("--duration", type=float, default=1.6, help="move duration [s] (1.6)")
+    if fastest_help:
+        timing.add_argument("--fastest", action="store_true", help=fastest_help)
     parser.add_argument("--tray-mass", type=float, default=0.3, help="virtual tray mass m_T [kg]")
     parser.add_argument("--pivot-height", type=float, default=0.234, help="pivot height L_P [m]")
     parser.add_argument("--control-modes", type=int, default=2, help="N', modes the plan knows (2)")

@@ -10,14 +10,12 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from typing import Any
 
 from sloshtray.identification.container import load_container
-from sloshtray.identification.errors import InputError
 from sloshtray.identification.fe_model import MODEL_KINDS, build_fe_model
 from sloshtray.identification.fe_transient import DEFAULT_ALPHA, DEFAULT_STEPS_PER_PERIOD
 from sloshtray.identification.files import atomic_output
-from sloshtray.identification.model_source import is_model_file, load_model
+from sloshtray.identification.model_source import container_spec, load_model
 
 from .plan_options import add_plan_arguments, plan_from_arguments, plan_options
 from .validation import validate_plan
@@ -67,23 +65,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--snapshots", metavar="FILE", help="surface elevation snapshots (Fig. 10)")
 
 
-def container_spec(spec: str, model_container: dict[str, Any]) -> str:
-    """The container behind MODEL: MODEL itself, or the model JSON's ``container.source``."""
-    if not is_model_file(spec):
-        return spec
-    source = model_container.get("source")
-    if not isinstance(source, str) or not source:
-        raise InputError(
-            f"The model JSON {spec!r} has no field 'container.source', which validate needs to build "
-            "the FE model."
-        )
-    return source
-
-
 def run(args: argparse.Namespace) -> int:
     """Plan, run both models, print the figures of merit and write the requested files."""
     model = load_model(args.model)
-    container = load_container(container_spec(args.model, model.container))
+    container = load_container(
+        container_spec(args.model, model.container, "validate needs to build the FE model")
+    )
     recorded = model.container.get("content_hash")
     if recorded is not None and recorded != container.content_hash:
         print(

@@ -9,7 +9,9 @@ pays for the FE analysis).
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
+from .errors import InputError
 from .model_json import read_model
 from .pendulum_model import PendulumModel
 
@@ -30,3 +32,24 @@ def load_model(spec: str, n_pendulums: int = 3) -> PendulumModel:
     from .identify import identify  # the FE stack is imported only when a container is given
 
     return identify(spec, n_pendulums=n_pendulums).model
+
+
+def container_source(
+    model_container: dict[str, Any], needed_for: str, model_name: str = "The model"
+) -> str:
+    """The container a pendulum model was identified from: its ``container.source`` field.
+
+    ``needed_for`` ends the error sentence when the field is missing, e.g. "validate needs to build
+    the FE model".
+    """
+    source = model_container.get("source")
+    if not isinstance(source, str) or not source:
+        raise InputError(f"{model_name} has no field 'container.source', which {needed_for}.")
+    return source
+
+
+def container_spec(spec: str, model_container: dict[str, Any], needed_for: str) -> str:
+    """The container behind MODEL: MODEL itself, or the model JSON's ``container.source``."""
+    if not is_model_file(spec):
+        return spec
+    return container_source(model_container, needed_for, f"The model JSON {spec!r}")

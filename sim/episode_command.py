@@ -13,13 +13,11 @@ import json
 import sys
 import time
 
-from sloshtray.control.maneuvers import METHODS
-from sloshtray.control.planner import plan_maneuver
-from sloshtray.control.validate_command import container_spec
+from sloshtray.control.plan_options import add_plan_arguments, plan_from_arguments
 from sloshtray.identification.container import load_container
 from sloshtray.identification.errors import InputError
 from sloshtray.identification.files import atomic_output
-from sloshtray.identification.model_source import load_model
+from sloshtray.identification.model_source import container_spec, load_model
 
 from .episode import EpisodeOptions, run_episode
 from .episode_metrics import surface_elevation
@@ -58,12 +56,7 @@ def _floats(text: str) -> list[float]:
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """MODEL, the plan options of ``sloshtray plan``, the task line, physics and outputs."""
     parser.add_argument("model", metavar="MODEL", help="container preset/file or model JSON")
-    parser.add_argument("--method", choices=METHODS, default="tray")
-    parser.add_argument("--distance", type=float, default=0.45, help="[m]")
-    parser.add_argument("--duration", type=float, default=1.6, help="[s]")
-    parser.add_argument("--tray-mass", type=float, default=0.3, help="virtual tray mass m_T [kg]")
-    parser.add_argument("--pivot-height", type=float, default=0.234, help="L_P [m]")
-    parser.add_argument("--control-modes", type=int, default=2, help="N', pendulums the plan knows")
+    add_plan_arguments(parser)
     parser.add_argument("--hold", type=float, default=None, help="[s] rest after the move")
     parser.add_argument("--sample-rate", type=float, default=500.0, help="control rate [Hz]")
     parser.add_argument("--physics-rate", type=float, default=1000.0, help="physics rate [Hz]")
@@ -90,21 +83,18 @@ def run(args: argparse.Namespace) -> int:
     """Plan, simulate, print the figures and write the requested files."""
     started = time.perf_counter()
     model = load_model(args.model)
-    container = load_container(container_spec(args.model, model.container))
+    container = load_container(
+        container_spec(args.model, model.container, "the episode needs for the glass")
+    )
     if container.kind != "axisymmetric":
         raise InputError(
             f"The episode needs an axisymmetric glass; container {container.name!r} is a "
             f"{container.kind}."
         )
     placement = TaskPlacement.from_options(args.start, args.direction, args.distance)
-    plan = plan_maneuver(
+    plan = plan_from_arguments(
         model,
-        method=args.method,
-        distance=args.distance,
-        duration=args.duration,
-        tray_mass=args.tray_mass,
-        pivot_height=args.pivot_height,
-        control_modes=args.control_modes,
+        args,
         direction=placement.direction[:2],
         sample_rate=args.sample_rate,
         hold=args.hold,

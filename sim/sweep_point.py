@@ -14,9 +14,10 @@ from typing import Any
 from sloshtray.control.planner import Plan, plan_maneuver
 from sloshtray.control.validation import validate_plan
 from sloshtray.identification.container import Container, load_container
-from sloshtray.identification.errors import InputError, SloshtrayError
+from sloshtray.identification.errors import SloshtrayError
 from sloshtray.identification.fe_model import build_fe_model
 from sloshtray.identification.model_json import model_from_dict
+from sloshtray.identification.model_source import container_source
 from sloshtray.identification.pendulum_model import PendulumModel
 
 from .episode import EpisodeOptions, run_episode
@@ -41,6 +42,7 @@ SIM_COLUMNS = (
     "feasible",
     "real_time_factor",
 )
+_NEEDS_CONTAINER = "--sim and --fe need"
 FE_COLUMNS = ("force_nrmse", "torque_nrmse", "peak_elevation_mm", "residual_elevation_mm")
 
 
@@ -112,15 +114,6 @@ def _fe_model(spec: str) -> Any:
     return build_fe_model(_container(spec), "axisymmetric")
 
 
-def _container_source(model: PendulumModel) -> str:
-    source = model.container.get("source")
-    if not isinstance(source, str) or not source:
-        raise InputError(
-            "The model has no field 'container.source'; --sim and --fe need the container."
-        )
-    return source
-
-
 def _simulated(
     model: PendulumModel, plan: Plan, point: SweepPoint, options: SweepOptions
 ) -> dict[str, Any]:
@@ -130,7 +123,7 @@ def _simulated(
         model,
         plan.trajectory,
         placement,
-        _container(_container_source(model)).rim_profile(),
+        _container(container_source(model.container, _NEEDS_CONTAINER)).rim_profile(),
         tray_mass=point.tray_mass,
         distance=point.distance,
         options=EpisodeOptions(physics_rate=options.physics_rate, pose_rate=0.0),
@@ -142,5 +135,7 @@ def _simulated(
 
 def _fe_checked(model: PendulumModel, plan: Plan) -> dict[str, Any]:
     """The FE time integration of the point's plan against the pendulum model (`sloshtray validate`)."""
-    metrics = validate_plan(model, _fe_model(_container_source(model)), plan).metrics
+    metrics = validate_plan(
+        model, _fe_model(container_source(model.container, _NEEDS_CONTAINER)), plan
+    ).metrics
     return {f"fe_{c}": metrics.get(c) for c in FE_COLUMNS}
