@@ -10,38 +10,64 @@ from __future__ import annotations
 import argparse
 import json
 import math
-from typing import Any
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from typing import Protocol
 
 from sloshtray.identification.files import atomic_output
 from sloshtray.identification.model_source import load_model
 from sloshtray.identification.pendulum_model import PendulumModel
 
 from .maneuvers import METHODS
+from .plan_options import add_plan_arguments, plan_options
 from .planner import Plan, fastest_duration, plan_maneuver
 
 NAME = "plan"
 HELP = "plan a slosh-free rest-to-rest move (virtual tray, or a baseline) and check it"
 
 
+@dataclass(frozen=True)
+class LimitUse:
+    """How much of one limit a plan uses: its peak ``value`` against ``limit`` [``unit``]."""
+
+    name: str
+    value: float
+    limit: float
+    unit: str
+
+    @property
+    def ratio(self) -> float:
+        """value / limit."""
+        return self.value / self.limit
+
+    def describe(self) -> str:
+        """E.g. 'speed of shoulder_pan_joint 3.139 rad/s (0.999 of its limit 3.142)'."""
+        return (
+            f"{self.name} {self.value:.4g} {self.unit} "
+            f"({self.ratio:.3f} of its limit {self.limit:.4g})"
+        )
+
+
+class PlanCheck(Protocol):
+    """A further limit for ``--fastest`` (the robot's, in ``sim``): feasible(plan) and its use."""
+
+    sample_rate: float  # [Hz] the plans it judges are sampled at this rate
+
+    def __call__(self, plan: Plan) -> bool: ...
+
+    def limit_uses(self, plan: Plan) -> list[LimitUse]: ...
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """MODEL and the plan options."""
     parser.add_argument("model", metavar="MODEL", help="model JSON, or container preset/file")
-    parser.add_argument("--method", choices=METHODS, default="tray", help="planning method (tray)")
-    parser.add_argument("--distance", type=float, default=0.45, help="move length [m] (0.45)")
-    timing = parser.add_mutually_exclusive_group()
-    timing.add_argument("--duration", type=float, default=1.6, help="move duration [s] (1.6)")
-    timing.add_argument(
-        "--fastest",
-        action="store_true",
-        help="shortest duration within --max-pitch/--max-acceleration",
+    add_plan_arguments(
+        parser, fastest_help="shortest duration within --max-pitch/--max-acceleration"
     )
     parser.add_argument("--max-pitch", type=float, default=0.35, help="limit for --fastest [rad]")
     parser.add_argument(
         "--max-acceleration", type=float, default=5.0, help="limit for --fastest [m/s^2]"
     )
-    parser.add_argument("--tray-mass", type=float, default=0.3, help="virtual tray mass m_T [kg]")
-    parser.add_argument("--pivot-height", type=float, default=0.234, help="pivot height L_P [m]")
-    parser.add_argument("--control-modes", type=int, default=2, help="N', modes the plan knows (2)")
     parser.add_argument("--sample-rate", type=float, default=1000.0, help="samples per second")
     parser.add_argument("--out", metavar="FILE", help="write the trajectory CSV")
     parser.add_argument(
@@ -51,29 +77,45 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--compare", action="store_true", help="plan and tabulate every method")
 
 
-def _options(args: argparse.Namespace) -> dict[str, Any]:
-    return {
-        "distance": args.distance,
-        "tray_mass": args.tray_mass,
-        "pivot_height": args.pivot_height,
-        "control_modes": args.control_modes,
-        "sample_rate": args.sample_rate,
-    }
-
-
-def _duration(model: PendulumModel, method: str, args: argparse.Namespace) -> float:
-    if not args.fastest:
-        return args.duration
-    options = _options(args)
+def fastest_plan_duration(
+    model: PendulumModel,
+    method: str,
+    args: argparse.Namespace,
+    check: PlanCheck | None = None,
+) -> tuple[float, LimitUse]:
+    """The shortest duration [s] of ``method`` within --max-pitch, --max-acceleration and ``check``,
+    and the limit that bounds it (the one the fastest plan uses most of)."""
+    options = plan_options(args)
+    del options["method"], options["duration"]
     distance = options.pop("distance")
-    return fastest_duration(
+    rate = args.sample_rate if check is None else check.sample_rate
+    duration = fastest_duration(
         model,
         distance,
         method=method,
         max_pitch=args.max_pitch,
         max_acceleration=args.max_acceleration,
+        feasible=check,
+        sample_rate=rate,
         **options,
     )
+    fastest = plan_maneuver(
+        model,
+        method=method,
+        distance=distance,
+        duration=duration,
+        sample_rate=rate,
+        hold=0.0,
+        **options,
+    )
+    s = fastest.summary
+    uses = [
+        LimitUse("pitch", s["max_pitch"], args.max_pitch, "rad"),
+        LimitUse("acceleration", s["max_acceleration"], args.max_acceleration, "m/s^2"),
+    ]
+    if check is not None:
+        uses += check.limit_uses(fastest)
+    return duration, max(uses, key=lambda use: use.ratio)
 
 
 def _format(values: list[float] | None) -> str:
@@ -120,17 +162,37 @@ def _print_table(plans: list[Plan]) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Plan (all methods with --compare), print, then write the requested files."""
+    return run_plan(args)
+
+
+def run_plan(
+    args: argparse.Namespace, check_for: Callable[[PendulumModel], PlanCheck] | None = None
+) -> int:
+    """:func:`run` with a further limit for --fastest: ``check_for(model)`` (e.g. the robot's)."""
     model = load_model(args.model)
     methods = METHODS if args.compare else (args.method,)
-    plans = [
-        plan_maneuver(model, method=m, duration=_duration(model, m, args), **_options(args))
-        for m in methods
-    ]
+    options = plan_options(args)
+    del options["method"], options["duration"]
+    check = check_for(model) if args.fastest and check_for is not None else None
+    plans, bounds = [], []
+    for method in methods:
+        duration = args.duration
+        if args.fastest:
+            duration, bound = fastest_plan_duration(model, method, args, check)
+            bounds.append(bound)
+        plan = plan_maneuver(
+            model, method=method, duration=duration, sample_rate=args.sample_rate, **options
+        )
+        if args.fastest:
+            plan.summary["fastest_bound"] = asdict(bound)
+        plans.append(plan)
     main = plans[methods.index(args.method)]
     if args.compare:
         _print_table(plans)
     else:
         _print_plan(main)
+    for method, bound in zip(methods, bounds, strict=False):
+        print(f"fastest {method:13} bounded by {bound.describe()}")
     if args.plot:
         from .plan_plot import plot_comparison, plot_plan
 

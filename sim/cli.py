@@ -20,7 +20,7 @@ from sloshtray.identification.errors import InputError
 COMMANDS: dict[str, str] = {
     "modes": "sloshtray.identification.modes_command",
     "identify": "sloshtray.identification.identify_command",
-    "plan": "sloshtray.control.plan_command",
+    "plan": "sloshtray.sim.plan_command",
     "episode": "sloshtray.sim.episode_command",
     "validate": "sloshtray.control.validate_command",
     "sweep": "sloshtray.sim.sweep_command",

@@ -108,15 +108,15 @@ def check_joint_speeds(joints: JointTrajectory, limits: np.ndarray) -> float:
     return float(ratio[k, joint])
 
 
-def payload_feedforward(
+def inverse_dynamics(
     scene: Scene, joints: JointTrajectory, trajectory: Trajectory
-) -> np.ndarray:
-    """Servo torques (T, 6) [N m] that the reference motion needs beyond the servo's own terms.
+) -> tuple[np.ndarray, np.ndarray]:
+    """Joint torques (T, 6) [N m] the reference motion needs, and (T, 6) the link-weight share of them.
 
-    Inverse dynamics of the composed scene (arm, glass, liquid) along the IK samples, with the
-    pendulums on the plan's predicted angles, minus the link weights that the robot already
-    compensates (actuatorgravcomp): like a UR controller that knows its payload. Sent as a position
-    offset τ/kp on top of the velocity feed-forward.
+    Inverse dynamics of the composed scene (arm with its armature, glass, liquid) along the IK
+    samples, with the pendulums on the plan's predicted angles: the first array is the whole torque
+    each joint delivers; the second is the part the robot's own link-weight compensation
+    (actuatorgravcomp) supplies.
     """
     physics, part = scene.physics, scene.part
     m = physics.model.ptr
@@ -129,14 +129,29 @@ def payload_feedforward(
     rates = _resample(trajectory.t, trajectory.angle_rates, joints.t)
     angle_accelerations = np.gradient(rates, dt, axis=0)
     torques = np.empty((joints.t.size, 6))
+    link_weights = np.empty((joints.t.size, 6))
     for k in range(joints.t.size):
         data.qpos[robot.qposadr], data.qvel[robot.dofadr] = joints.q[k], joints.qd[k]
         data.qacc[robot.dofadr] = qdd[k]
         data.qpos[hinges.qposadr], data.qvel[hinges.dofadr] = angles[k], rates[k]
         data.qacc[hinges.dofadr] = angle_accelerations[k]
         mujoco.mj_inverse(m, data)
-        torques[k] = (data.qfrc_inverse - data.qfrc_gravcomp)[robot.dofadr]
-    return torques
+        torques[k] = data.qfrc_inverse[robot.dofadr]
+        link_weights[k] = data.qfrc_gravcomp[robot.dofadr]
+    return torques, link_weights
+
+
+def payload_feedforward(
+    scene: Scene, joints: JointTrajectory, trajectory: Trajectory
+) -> np.ndarray:
+    """Servo torques (T, 6) [N m] that the reference motion needs beyond the servo's own terms.
+
+    The :func:`inverse_dynamics` torques minus the link weights that the robot already compensates
+    (actuatorgravcomp): like a UR controller that knows its payload. Sent as a position offset τ/kp
+    on top of the velocity feed-forward.
+    """
+    torques, link_weights = inverse_dynamics(scene, joints, trajectory)
+    return torques - link_weights
 
 
 def _settle(scene: Scene, q_start: np.ndarray, hold_torque: np.ndarray) -> None:

@@ -67,7 +67,18 @@ def test_compare_and_fastest(main, model_file, tmp_path, capsys):
     ]
     capsys.readouterr()
     assert (
-        main(["plan", str(model_file), "--fastest", "--max-pitch", "0.3", "--json", str(summary)])
+        main(
+            [
+                "plan",
+                str(model_file),
+                "--fastest",
+                "--no-robot-limits",  # the analytic model has no glass for the robot
+                "--max-pitch",
+                "0.3",
+                "--json",
+                str(summary),
+            ]
+        )
         == 0
     )
     record = json.loads(summary.read_text())
