@@ -12,7 +12,7 @@ import json
 import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
-from typing import Protocol
+from typing import Any, Protocol
 
 from sloshtray.identification.files import atomic_output
 from sloshtray.identification.model_source import load_model
@@ -77,6 +77,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--compare", action="store_true", help="plan and tabulate every method")
 
 
+def _shape_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The plan options but the method and the duration (each method gets its own with --fastest)."""
+    options = plan_options(args)
+    del options["method"], options["duration"]
+    return options
+
+
 def fastest_plan_duration(
     model: PendulumModel,
     method: str,
@@ -85,8 +92,7 @@ def fastest_plan_duration(
 ) -> tuple[float, LimitUse]:
     """The shortest duration [s] of ``method`` within --max-pitch, --max-acceleration and ``check``,
     and the limit that bounds it (the one the fastest plan uses most of)."""
-    options = plan_options(args)
-    del options["method"], options["duration"]
+    options = _shape_options(args)
     distance = options.pop("distance")
     rate = args.sample_rate if check is None else check.sample_rate
     duration = fastest_duration(
@@ -171,8 +177,7 @@ def run_plan(
     """:func:`run` with a further limit for --fastest: ``check_for(model)`` (e.g. the robot's)."""
     model = load_model(args.model)
     methods = METHODS if args.compare else (args.method,)
-    options = plan_options(args)
-    del options["method"], options["duration"]
+    options = _shape_options(args)
     check = check_for(model) if args.fastest and check_for is not None else None
     plans, bounds = [], []
     for method in methods:
