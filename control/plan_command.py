@@ -1,8 +1,10 @@
 """``sloshtray plan MODEL``: plan a rest-to-rest move, print its figures, write CSV / JSON / plot.
 
 Prints L_T, the peak pitch and acceleration and the residual of every mode (linear check on the full
-model); ``--compare`` plans every method and tabulates them. Everything is computed before any file
-is written, and every file is written atomically, so a bad request leaves no output behind.
+model); ``--compare`` plans every method and tabulates them; ``--fastest`` also prints the limit
+that bounds the duration. :func:`run_plan` takes a further limit for --fastest (``sim`` adds the
+robot's). Everything is computed before any file is written, and every file is written
+atomically, so a bad request leaves no output behind.
 """
 
 from __future__ import annotations
@@ -58,12 +60,13 @@ class PlanCheck(Protocol):
     def limit_uses(self, plan: Plan) -> list[LimitUse]: ...
 
 
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """MODEL and the plan options."""
+def add_arguments(
+    parser: argparse.ArgumentParser,
+    fastest_help: str = "shortest duration within --max-pitch/--max-acceleration",
+) -> None:
+    """MODEL and the plan options (``fastest_help``: the help of --fastest)."""
     parser.add_argument("model", metavar="MODEL", help="model JSON, or container preset/file")
-    add_plan_arguments(
-        parser, fastest_help="shortest duration within --max-pitch/--max-acceleration"
-    )
+    add_plan_arguments(parser, fastest_help=fastest_help)
     parser.add_argument("--max-pitch", type=float, default=0.35, help="limit for --fastest [rad]")
     parser.add_argument(
         "--max-acceleration", type=float, default=5.0, help="limit for --fastest [m/s^2]"

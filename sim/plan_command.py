@@ -23,7 +23,11 @@ HELP = plan_command.HELP
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of control's plan command, and --no-robot-limits."""
-    plan_command.add_arguments(parser)
+    plan_command.add_arguments(
+        parser,
+        fastest_help="shortest duration within --max-pitch/--max-acceleration and the UR3e's "
+        "joint speed and torque limits",
+    )
     parser.add_argument(
         "--no-robot-limits",
         action="store_true",
