@@ -22,9 +22,7 @@ from .validation import validate_plan
 from .validation_plot import plot_snapshots, plot_validation
 
 NAME = "validate"
-HELP = (
-    "Check the pendulum model against an FE transient of the planned maneuver (paper Figs. 9-10)."
-)
+HELP = "check the pendulum model against an FE transient of the planned maneuver (paper Figs. 9-10)"
 
 _REPORTED = (
     ("force_nrmse", "force NRMSE", ""),

@@ -27,7 +27,7 @@ from .ur3e_kinematics import JOINT_NAMES
 from .workspace import TaskPlacement
 
 NAME = "episode"
-HELP = "Run the planned maneuver on the simulated UR3e (MuJoCo) and report the residual slosh."
+HELP = "run the planned maneuver on the simulated UR3e (MuJoCo) and report the residual slosh"
 
 _PRINTED = (
     ("method", "method", ""),

@@ -34,7 +34,7 @@ from .trace_comparison import TraceComparison, compare
 
 NAME = "replay"
 HELP = (
-    "Replay measured robot trajectories through the pendulum model and compare the sloshing height."
+    "replay measured robot trajectories through the pendulum model and compare the sloshing height"
 )
 SCHEMA = "sloshtray.replay/1"
 ABOVE_SURFACE = 0.08  # [m] the alternative tracked point above the free surface (sensitivity)

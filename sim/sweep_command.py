@@ -18,7 +18,7 @@ from .sweep_runner import run_sweep
 from .sweep_store import SweepStore, read_rows
 
 NAME = "sweep"
-HELP = "Sweep tray mass and duration (and distance, pivot height, method); resumable CSV."
+HELP = "sweep tray mass and duration (and distance, pivot height, method) into a resumable CSV"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
