@@ -123,6 +123,19 @@ class Container:
         record["g"] = self.g
         return record
 
+    def describe(self) -> str:
+        """One line for people: volume, mass, fill, free-surface size and centre of mass, in mm and mL."""
+        if self.kind == "axisymmetric":
+            surface = f"free-surface radius {1e3 * self.free_surface_radius:.2f} mm"
+        else:
+            lx, ly = self.free_surface_size
+            surface = f"free surface {1e3 * lx:.2f} x {1e3 * ly:.2f} mm"
+        return (
+            f"{self.name}: {1e6 * self.volume:.2f} mL, {self.liquid_mass:.4f} kg of liquid, "
+            f"fill {1e3 * self.fill_height:.2f} mm, {surface}, "
+            f"centre of mass {1e3 * self.centre_of_mass_depth:.3f} mm below the surface"
+        )
+
     @property
     def _profile(self) -> Profile:
         if self.profile is None:

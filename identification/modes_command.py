@@ -76,7 +76,8 @@ def run(args: argparse.Namespace) -> int:
         mesh_size=args.mesh_size,
         progress=sys.stderr.isatty(),
     )
-    print(f"{container.name}: {len(modes)} sloshing modes ({args.model} FE model)")
+    print(container.describe())
+    print(f"{len(modes)} sloshing modes ({args.model} FE model)")
     print(format_table(modes))
     if args.json:
         document = {

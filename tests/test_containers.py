@@ -253,3 +253,9 @@ def test_cut_along_a_flat_face_is_refused(tmp_path):
         load_container(write_toml(tmp_path, toml))
     half = load_container(write_toml(tmp_path, toml.replace("0.05", "0.02")))
     assert half.volume == pytest.approx(0.100 * 0.060 * 0.02, rel=1e-12)
+
+
+def test_martini_summary_line_reports_the_papers_volume_and_centre_of_mass():
+    line = load_container("martini").describe()
+    assert "218.00 mL" in line and "centre of mass 15.624 mm below the surface" in line
+    assert "free-surface radius 54.45 mm" in line
