@@ -10,7 +10,8 @@ import numpy as np
 from sloshtray.identification.files import atomic_path
 
 PANELS: tuple[tuple[str, str, bool], ...] = (
-    ("residual_elevation_mm", "residual elevation [mm]", True),
+    ("sim_residual_elevation_mm", "residual elevation, MuJoCo [mm]", True),
+    ("residual_elevation_mm", "residual elevation, linear check [mm]", True),
     ("tray_length", "tray length L_T [m]", False),
     ("max_pitch", "peak pitch [rad]", False),
     ("sim_max_joint_speed_ratio", "peak joint speed / limit", False),
@@ -52,6 +53,10 @@ def plot_sweep(rows: list[dict[str, str]], path: str | os.PathLike[str], title: 
     first: dict[str, Any] = {k: rows[0][k] for k in ("method", "distance", "pivot_height")}
     rows = [r for r in rows if all(r[k] == v for k, v in first.items())]
     panels = [p for p in PANELS if any(r.get(p[0]) not in ("", None) for r in rows)]
+    if (
+        panels and panels[0][0] == "sim_residual_elevation_mm"
+    ):  # with --sim, MuJoCo's residual stands first
+        panels = [panels[0], *panels[2:]]
     fig, axes = plt.subplots(1, max(len(panels), 1), figsize=(4.2 * max(len(panels), 1), 3.6))
     axes = np.atleast_1d(axes)
     marked = _infeasible(rows)

@@ -137,3 +137,13 @@ def test_sim_sweep_records_the_episode_metrics(model, tmp_path):
         np.testing.assert_allclose(
             float(row["sim_peak_elevation_mm"]), float(row["peak_elevation_mm"]), rtol=0.1
         )
+
+
+def test_heat_maps_are_written_whole_with_failed_points_marked(model, tmp_path):
+    from sloshtray.sim.sweep_plot import plot_sweep
+
+    points = sweep_points([1e-5, 0.3, 1.0], [1.4, 1.6], [0.45], [0.05], ["tray"])
+    run_grid(model, tmp_path / "s.csv", points=points)
+    plot_sweep(read_rows(tmp_path / "s.csv"), tmp_path / "maps.png")
+    assert (tmp_path / "maps.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["maps.png", "s.csv"]
