@@ -16,7 +16,7 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from typing import Any, Protocol
 
-from sloshtray.identification.files import atomic_output
+from sloshtray.identification.files import atomic_output, check_output_paths
 from sloshtray.identification.model_source import load_model
 from sloshtray.identification.pendulum_model import PendulumModel
 
@@ -178,6 +178,7 @@ def run_plan(
     args: argparse.Namespace, check_for: Callable[[PendulumModel], PlanCheck] | None = None
 ) -> int:
     """:func:`run` with a further limit for --fastest: ``check_for(model)`` (e.g. the robot's)."""
+    check_output_paths(args.out, args.json, args.plot)
     model = load_model(args.model)
     methods = METHODS if args.compare else (args.method,)
     options = _shape_options(args)

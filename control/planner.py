@@ -49,6 +49,22 @@ def _positive(name: str, value: float, unit: str) -> float:
     return float(value)
 
 
+SAMPLES_PER_PERIOD = (
+    20  # of the model's highest pendulum: fewer and the sampled measures miss the move
+)
+
+
+def _check_sample_rate(model: PendulumModel, sample_rate: float) -> None:
+    """The sample rate must resolve the fastest pendulum, or every sampled measure is wrong."""
+    _positive("sample rate", sample_rate, "Hz")
+    needed = SAMPLES_PER_PERIOD * float(model.natural_frequencies.max()) / (2 * math.pi)
+    if sample_rate < needed:
+        raise InputError(
+            f"The sample rate {sample_rate:g} Hz is too low for this model: its fastest pendulum "
+            f"needs at least {needed:.4g} Hz ({SAMPLES_PER_PERIOD} samples a period)."
+        )
+
+
 def _unit_direction(direction: npt.ArrayLike) -> np.ndarray:
     d = np.asarray(direction, dtype=float).reshape(-1)
     if d.size != 2 or not np.all(np.isfinite(d)) or np.linalg.norm(d) == 0:
@@ -259,7 +275,7 @@ def plan_maneuver(
     """
     _positive("distance", distance, "m")
     _positive("duration", duration, "s")
-    _positive("sample rate", sample_rate, "Hz")
+    _check_sample_rate(model, sample_rate)
     hold = 3 * first_mode_period(model) if hold is None else hold
     if not math.isfinite(hold) or hold < 0:
         raise InputError(f"The hold time must be zero or positive, not {hold!r} s.")
@@ -295,6 +311,7 @@ def fastest_duration(
         )
     _positive("distance", distance, "m")
     _positive("tolerance", tolerance, "s")
+    _check_sample_rate(model, sample_rate)
     for name, value in (("max_pitch", max_pitch), ("max_acceleration", max_acceleration)):
         if value is not None:
             _positive(name, value, "rad" if name == "max_pitch" else "m/s^2")

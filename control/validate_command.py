@@ -14,7 +14,7 @@ import sys
 from sloshtray.identification.container import load_container
 from sloshtray.identification.fe_model import MODEL_KINDS, build_fe_model
 from sloshtray.identification.fe_transient import DEFAULT_ALPHA, DEFAULT_STEPS_PER_PERIOD
-from sloshtray.identification.files import atomic_output
+from sloshtray.identification.files import atomic_output, check_output_paths
 from sloshtray.identification.model_source import container_spec, load_model
 
 from .plan_options import add_plan_arguments, plan_from_arguments, plan_options
@@ -65,6 +65,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Plan, run both models, print the figures of merit and write the requested files."""
+    check_output_paths(args.json, args.plot, args.snapshots)
     model = load_model(args.model)
     container = load_container(
         container_spec(args.model, model.container, "validate needs to build the FE model")

@@ -9,6 +9,32 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import IO
 
+from .errors import InputError
+
+
+def check_output_path(path: str | os.PathLike[str] | None) -> None:
+    """Refuse, before any work, an output path that cannot become a file (InputError naming it)."""
+    if path is None:
+        return
+    target = Path(path)
+    if target.is_dir():
+        raise InputError(f"The output '{target}' is a folder, not a file name.")
+    for parent in target.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise InputError(f"The output '{target}' lies under '{parent}', which is a file.")
+            if not os.access(parent, os.W_OK):
+                raise InputError(
+                    f"The output '{target}' cannot be written: '{parent}' is read-only."
+                )
+            return
+
+
+def check_output_paths(*paths: str | os.PathLike[str] | None) -> None:
+    """check_output_path for each given output (None = not asked for)."""
+    for path in paths:
+        check_output_path(path)
+
 
 def _publish(tmp_name: str, target: Path) -> None:
     """Give the finished file the mode a plain open() would (mkstemp makes it owner-only), move it."""
@@ -25,6 +51,7 @@ def atomic_output(path: str | os.PathLike[str], mode: str = "w") -> Iterator[IO]
     A failure inside the block removes the temporary file, so no half-written output is ever left.
     """
     target = Path(path)
+    check_output_path(target)
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=target.parent)
     try:
@@ -41,6 +68,7 @@ def atomic_output(path: str | os.PathLike[str], mode: str = "w") -> Iterator[IO]
 def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
     """Yield a temporary path for a writer that wants a file name (savefig, rerun); move it on success."""
     target = Path(path)
+    check_output_path(target)
     target.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp_name = tempfile.mkstemp(
         prefix=f".{target.stem}.", suffix=f".part{target.suffix}", dir=target.parent

@@ -11,6 +11,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -64,8 +65,8 @@ class IdentificationCache:
             model = read_model(model_path)
             with np.load(array_path) as arrays:
                 return model, {name: arrays[name] for name in arrays.files}
-        except (InputError, OSError, ValueError):
-            return None
+        except (InputError, OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
+            return None  # a damaged entry is a miss: it is computed and written again
 
     def store(self, key: str, model: PendulumModel, arrays: dict[str, np.ndarray]) -> None:
         """Write an entry atomically (arrays first, the model JSON last)."""

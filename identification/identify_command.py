@@ -16,6 +16,7 @@ from pathlib import Path
 
 from .errors import InputError
 from .fe_model import MODEL_KINDS
+from .files import check_output_paths
 from .identify import IdentificationResult, identify
 from .model_json import write_model
 
@@ -71,6 +72,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Identify, print, write."""
+    check_output_paths(args.out, args.plot)
     if args.pendulums < 1:
         raise InputError(f"--pendulums must be a positive whole number, not {args.pendulums}.")
     if args.frequencies is not None and args.fmax is not None:

@@ -14,7 +14,7 @@ from typing import Any
 from .container import load_container
 from .errors import InputError
 from .fe_model import MODEL_KINDS
-from .files import atomic_output
+from .files import atomic_output, check_output_paths
 from .meshing import default_mesh_size
 from .sloshing_modes import SloshingMode, compute_modes
 
@@ -66,6 +66,7 @@ def format_table(modes: list[SloshingMode]) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Compute, print, write."""
+    check_output_paths(args.json)
     if args.count <= 0:
         raise InputError(f"--count must be a whole number ≥ 1, not {args.count}.")
     container = load_container(args.container)

@@ -16,7 +16,7 @@ import time
 from sloshtray.control.plan_options import add_plan_arguments, plan_from_arguments
 from sloshtray.identification.container import load_container
 from sloshtray.identification.errors import InputError
-from sloshtray.identification.files import atomic_output
+from sloshtray.identification.files import atomic_output, check_output_paths
 from sloshtray.identification.model_source import container_spec, load_model
 
 from .episode import EpisodeOptions, run_episode
@@ -81,6 +81,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Plan, simulate, print the figures and write the requested files."""
+    check_output_paths(args.rrd, args.json)
     started = time.perf_counter()
     model = load_model(args.model)
     container = load_container(

@@ -8,6 +8,7 @@ import sys
 
 from sloshtray.control.maneuvers import METHODS
 from sloshtray.identification.errors import InputError
+from sloshtray.identification.files import check_output_paths
 from sloshtray.identification.model_json import model_to_dict
 from sloshtray.identification.model_source import load_model
 
@@ -48,6 +49,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the sweep, write rows as they finish, then the optional plot."""
+    check_output_paths(args.out, args.plot)
     if args.workers < 1:
         raise InputError(f"The option --workers must be at least 1, not {args.workers}.")
     points = sweep_points(

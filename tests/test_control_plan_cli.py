@@ -113,3 +113,14 @@ def test_bad_requests_exit_2_and_leave_no_file(main, model_file, tmp_path, capsy
     error = capsys.readouterr().err.strip()
     assert error.startswith("sloshtray plan: error:") and field in error and error.count("\n") == 0
     assert list(tmp_path.iterdir()) == []
+
+
+def test_unwritable_outputs_are_refused_before_any_work(main, model_file, tmp_path, capsys):
+    """A folder as --json, or a path under a file, is one sentence and exit 2; no other output."""
+    (tmp_path / "a-folder").mkdir()
+    (tmp_path / "a-file").write_text("")
+    for bad in (tmp_path / "a-folder", tmp_path / "a-file" / "x.json"):
+        out = tmp_path / "traj.csv"
+        assert main(["plan", str(model_file), "--out", str(out), "--json", str(bad)]) == 2
+        assert str(bad) in capsys.readouterr().err
+        assert not out.exists()

@@ -275,6 +275,7 @@ def test_untuned_tray_hangs_its_mass_at_the_liquids_centre(plans, model):
         ({"duration": 0.5}, "too short"),
         ({"method": "magic"}, "method"),
         ({"pivot_height": 0.05, "tray_mass": 1e-5}, "No tray length"),
+        ({"sample_rate": 10.0}, "sample rate 10 Hz is too low"),
     ],
 )
 def test_bad_requests_give_one_clear_sentence(model, options, message):

@@ -114,11 +114,14 @@ def test_second_identification_comes_from_the_cache(tmp_path, monkeypatch):
     assert not identify("cylinder", n_pendulums=2, mesh_size=float(MESH)).from_cache
 
 
-def test_a_damaged_cache_entry_is_recomputed(tmp_path, monkeypatch):
+@pytest.mark.parametrize("damaged", ["json", "npz"])
+def test_a_damaged_cache_entry_is_recomputed(tmp_path, monkeypatch, damaged):
     monkeypatch.setenv("SLOSHTRAY_CACHE_DIR", str(tmp_path))
     first = identify("cylinder", mesh_size=float(MESH))
-    (entry,) = tmp_path.glob("*.json")
-    entry.write_text("{ not json")
+    (entry,) = tmp_path.glob(f"*.{damaged}")
+    entry.write_bytes(
+        entry.read_bytes()[:100]
+    )  # a truncated file, as a crash or a full disk leaves
     again = identify("cylinder", mesh_size=float(MESH))
     assert not again.from_cache
     assert model_to_dict(again.model) == model_to_dict(first.model)
