@@ -11,6 +11,7 @@ horizontal path that keeps the linear design's forcing), placed on the task line
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 from typing import Any
@@ -86,6 +87,8 @@ def steps_per_sample(sample_period: float, physics_rate: float) -> int:
 
     The physics step is then sample_period / steps exactly (the requested rate up to RATE_TOLERANCE).
     """
+    if not (math.isfinite(physics_rate) and physics_rate > 0):
+        raise InputError(f"--physics-rate must be a positive rate in Hz, got {physics_rate!r}")
     ratio = sample_period * physics_rate
     steps = round(ratio)
     if steps < 1 or abs(ratio - steps) > RATE_TOLERANCE * steps:
@@ -308,7 +311,7 @@ def _simulate(
     hinges_y, hinges_x = physics.bind(part.hinges_y), physics.bind(part.hinges_x)
     rotation = rotation_matrices(orientation)
     torques = np.hstack(servo)
-    force_limit = np.abs(m.actuator_forcerange[actuator_ids]).max(axis=1)
+    force_limit = np.abs(m.jnt_actfrcrange[robot.jntid]).max(axis=1)
     flange = position - rotation @ (part.tool_rotation.T @ part.tool_position)
     liquid_force, liquid_torque = liquid_reaction(
         t,

@@ -14,13 +14,14 @@ import sys
 import time
 
 from sloshtray.control.plan_options import add_plan_arguments, plan_from_arguments
+from sloshtray.control.planner import first_mode_period
 from sloshtray.identification.container import load_container
 from sloshtray.identification.errors import InputError
 from sloshtray.identification.files import atomic_output, check_output_paths
 from sloshtray.identification.model_source import container_spec, load_model
 
 from .episode import EpisodeOptions, run_episode
-from .episode_metrics import surface_elevation
+from .episode_metrics import RESIDUAL_PERIODS, surface_elevation
 from .glass_part import GlassOptions
 from .recording import FreeSurface, write_recording
 from .ur3e_kinematics import JOINT_NAMES
@@ -84,6 +85,17 @@ def run(args: argparse.Namespace) -> int:
     check_output_paths(args.rrd, args.json)
     started = time.perf_counter()
     model = load_model(args.model)
+    if model.elevation is None:
+        raise InputError(
+            f"The model {args.model!r} has no field 'elevation_output', which the episode needs to "
+            "report the slosh in mm; identify the container again (sloshtray identify)."
+        )
+    residual_window = RESIDUAL_PERIODS * first_mode_period(model)
+    if args.hold is not None and not args.hold >= residual_window:
+        raise InputError(
+            f"--hold {args.hold:g} s is shorter than the {RESIDUAL_PERIODS} first-mode periods "
+            f"({residual_window:.3g} s) over which the residual slosh is measured."
+        )
     container = load_container(
         container_spec(args.model, model.container, "the episode needs for the glass")
     )
@@ -126,13 +138,11 @@ def run(args: argparse.Namespace) -> int:
         assert result.bodies is not None
         elevation = surface_elevation(model, result.traces)
         physics_model = result.scene.physics.model.ptr
-        surface = None
-        if model.elevation is not None:
-            surface = FreeSurface(
-                body=result.scene.part.glass.full_identifier,
-                radius=container.free_surface_radius,
-                points=model.elevation.points,
-            )
+        surface = FreeSurface(
+            body=result.scene.part.glass.full_identifier,
+            radius=container.free_surface_radius,
+            points=model.elevation.points,
+        )
         write_recording(
             args.rrd,
             physics_model,

@@ -83,8 +83,8 @@ def damping_coefficients(model: PendulumModel, damping_ratios: npt.ArrayLike | N
     zeta = np.zeros(n) if damping_ratios is None else np.asarray(damping_ratios, dtype=float)
     if zeta.shape != (n,):
         raise InputError(f"damping_ratios needs {n} values (one per pendulum), got {zeta.tolist()}")
-    if np.any(zeta < 0):
-        raise InputError(f"damping_ratios must be >= 0, got {zeta.tolist()}")
+    if not np.all(np.isfinite(zeta)) or np.any(zeta < 0):
+        raise InputError(f"damping_ratios must be finite and >= 0, got {zeta.tolist()}")
     return 2 * zeta * model.masses * model.lengths**2 * model.natural_frequencies
 
 

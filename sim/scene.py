@@ -26,7 +26,9 @@ class Scene:
     part: GlassPart
     joints: list[mjcf.Element]
     actuators: list[mjcf.Element]
-    torque_sensors: list[mjcf.Element]  # actuator force of each servo [N m]
+    torque_sensors: list[
+        mjcf.Element
+    ]  # whole actuator torque at each joint, gravcomp included [N m]
 
     def set_joint_positions(self, q: np.ndarray) -> None:
         """Put the robot at joints q (6,) [rad] at rest, servos holding there, the liquid at rest."""
@@ -49,16 +51,19 @@ def build_scene(part: GlassPart, physics_rate: float) -> Scene:
     scene.option.gravity = (0.0, 0.0, -part.model.g)
     scene.find("site", ATTACHMENT_SITE).attach(part.mjcf_model)
     actuators = [scene.find("actuator", name) for name in ACTUATOR_NAMES]
+    joints = [scene.find("joint", name) for name in JOINT_NAMES]
+    # The whole torque at each joint (qfrc_actuator): the servo force plus the gravity compensation
+    # that the actuators deliver (actuatorgravcomp), the load the joint's torque limit bounds.
     torque_sensors = [
-        scene.sensor.add("actuatorfrc", name=f"{name}_torque", actuator=actuator)
-        for name, actuator in zip(ACTUATOR_NAMES, actuators, strict=True)
+        scene.sensor.add("jointactuatorfrc", name=f"{name}_torque", joint=joint)
+        for name, joint in zip(ACTUATOR_NAMES, joints, strict=True)
     ]
     physics = mjcf.Physics.from_mjcf_model(scene)
     return Scene(
         mjcf_model=scene,
         physics=physics,
         part=part,
-        joints=[scene.find("joint", name) for name in JOINT_NAMES],
+        joints=joints,
         actuators=actuators,
         torque_sensors=torque_sensors,
     )

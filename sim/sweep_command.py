@@ -14,9 +14,9 @@ from sloshtray.identification.model_source import load_model
 
 from .sweep_grid import parse_method_list, parse_number_list, sweep_points
 from .sweep_plot import plot_sweep
-from .sweep_point import SweepOptions, sweep_columns
+from .sweep_point import SweepOptions, open_sweep_store
 from .sweep_runner import run_sweep
-from .sweep_store import SweepStore, read_rows
+from .sweep_store import read_rows
 
 NAME = "sweep"
 HELP = "sweep tray mass and duration (and distance, pivot height, method) into a resumable CSV"
@@ -61,9 +61,10 @@ def run(args: argparse.Namespace) -> int:
     )
     model = load_model(args.model, n_pendulums=args.pendulums)
     options = SweepOptions(sim=args.sim, fe=args.fe, control_modes=args.control_modes)
-    store = SweepStore(args.out, sweep_columns(model.n_pendulums, options))
+    record = model_to_dict(model)
+    store = open_sweep_store(args.out, record, options)
     computed, skipped = run_sweep(
-        model_to_dict(model),
+        record,
         points,
         store,
         options,

@@ -8,6 +8,9 @@ the robot's limits) becomes a row with its reason in the ``error`` column; the s
 from __future__ import annotations
 
 import functools
+import hashlib
+import json
+import os
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -22,6 +25,7 @@ from sloshtray.identification.pendulum_model import PendulumModel
 
 from .episode import EpisodeOptions, run_episode
 from .sweep_grid import INPUT_COLUMNS, SweepPoint
+from .sweep_store import SweepStore
 from .workspace import TaskPlacement
 
 PLAN_COLUMNS = (
@@ -67,6 +71,21 @@ def sweep_columns(n_pendulums: int, options: SweepOptions) -> list[str]:
     if options.fe:
         columns += [f"fe_{c}" for c in FE_COLUMNS]
     return [*columns, "error"]
+
+
+def model_hash(model_record: dict[str, Any]) -> str:
+    """A short content hash of the model's JSON record: which model a sweep file's rows belong to."""
+    text = json.dumps(model_record, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def open_sweep_store(
+    path: str | os.PathLike[str], model_record: dict[str, Any], options: SweepOptions
+) -> SweepStore:
+    """The sweep's CSV for this model and these options (new, or resumed if it matches them)."""
+    columns = sweep_columns(len(model_record["pendulums"]), options)
+    fixed = {"model": model_hash(model_record), "control_modes": options.control_modes}
+    return SweepStore(path, columns, fixed)
 
 
 def _per_mode(prefix: str, values: list[float] | None) -> dict[str, float]:

@@ -143,7 +143,13 @@ def test_physics_rate_must_be_a_whole_multiple_of_the_control_rate():
 
 @pytest.mark.parametrize(
     ("option", "named"),
-    [(["--damping", "0.1"], "--damping"), (["--physics-rate", "750"], "--physics-rate")],
+    [
+        (["--damping", "0.1"], "--damping"),
+        (["--damping=nan,0,0"], "damping_ratios must be finite"),
+        (["--physics-rate", "750"], "--physics-rate"),
+        (["--physics-rate", "nan"], "--physics-rate"),
+        (["--hold", "0"], "--hold 0 s is shorter than the 3 first-mode periods"),
+    ],
 )
 def test_the_command_refuses_bad_input_with_status_2_and_no_files(tmp_path, capsys, option, named):
     rrd, record = tmp_path / "out.rrd", tmp_path / "out.json"
@@ -151,3 +157,17 @@ def test_the_command_refuses_bad_input_with_status_2_and_no_files(tmp_path, caps
     assert status == 2
     assert named in capsys.readouterr().err
     assert not list(tmp_path.iterdir())
+
+
+def test_a_model_without_elevation_output_is_refused_before_the_episode(tmp_path, capsys):
+    import dataclasses
+
+    from sloshtray.identification.analytic import cylinder_model
+    from sloshtray.identification.model_json import write_model
+
+    write_model(
+        dataclasses.replace(cylinder_model(0.04, 0.05), elevation=None), tmp_path / "m.json"
+    )
+    assert main(["episode", str(tmp_path / "m.json"), "--json", str(tmp_path / "r.json")]) == 2
+    assert "'elevation_output'" in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.json"]

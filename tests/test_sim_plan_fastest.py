@@ -94,12 +94,11 @@ def test_the_episode_runs_the_fastest_tray_within_the_limits(martini, robot, fas
         assert result.record["max_joint_speed_ratio"] <= 1.0 + 1e-9
         assert result.record["max_torque_ratio"] < 1.0
         servo_peaks.append(result.record["max_torque_ratio"])
-    # Independent check of the inverse dynamics: the peak servo torque of MuJoCo's forward physics
-    # converges to first order in the step (implicit servo damping: 0.79, 0.69, 0.64 of the limit
-    # at 1, 2, 4 kHz); its Richardson limit is the inverse-dynamics torque minus the link weights
-    # the robot compensates (measured 0.587 against 0.586).
-    torques, link_weights = inverse_dynamics(result.scene, result.joint_trajectory, plan.trajectory)
-    predicted = (np.abs(torques - link_weights).max(axis=0) / robot.load(plan).torque_limits).max()
+    # Independent check of the inverse dynamics: the peak joint torque of MuJoCo's forward physics
+    # (servo force plus the actuators' gravity compensation) converges to first order in the step
+    # (implicit servo damping); its Richardson limit is the inverse-dynamics torque.
+    torques, _ = inverse_dynamics(result.scene, result.joint_trajectory, plan.trajectory)
+    predicted = (np.abs(torques).max(axis=0) / robot.load(plan).torque_limits).max()
     assert 2 * servo_peaks[1] - servo_peaks[0] == pytest.approx(predicted, rel=0.02)
 
 

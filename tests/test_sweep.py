@@ -11,9 +11,9 @@ from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.errors import InputError
 from sloshtray.identification.model_json import model_to_dict, write_model
 from sloshtray.sim.sweep_grid import parse_number_list, sweep_points
-from sloshtray.sim.sweep_point import SweepOptions, sweep_columns
+from sloshtray.sim.sweep_point import SweepOptions, open_sweep_store, sweep_columns
 from sloshtray.sim.sweep_runner import run_sweep
-from sloshtray.sim.sweep_store import SweepStore, read_rows
+from sloshtray.sim.sweep_store import read_rows
 
 MASSES, DURATIONS = [0.1, 0.3, 1.0], [1.2, 1.6, 2.0]
 
@@ -29,8 +29,8 @@ def model():
 def run_grid(model, path, options=None, points=None, **kwargs):
     options = options or SweepOptions()
     points = points or sweep_points(MASSES, DURATIONS, [0.45], [0.234], ["tray"])
-    store = SweepStore(path, sweep_columns(model.n_pendulums, options))
-    return run_sweep(model_to_dict(model), points, store, options, **kwargs)
+    record = model_to_dict(model)
+    return run_sweep(record, points, open_sweep_store(path, record, options), options, **kwargs)
 
 
 def by_key(rows):
@@ -50,7 +50,9 @@ def test_plan_only_sweep_writes_one_row_per_point_with_the_planner_numbers(model
     computed, skipped = run_grid(model, tmp_path / "s.csv", workers=2)
     rows = read_rows(tmp_path / "s.csv")
     assert (computed, skipped, len(rows)) == (9, 0, 9)
-    assert list(rows[0]) == sweep_columns(3, SweepOptions())
+    columns = sweep_columns(3, SweepOptions())
+    assert list(rows[0]) == [*columns[:5], "model", "control_modes", *columns[5:]]
+    assert {r["control_modes"] for r in rows} == {"2"}
     row = by_key(rows)[("0.3", "1.6", "tray")]
     plan = plan_maneuver(model, tray_mass=0.3, duration=1.6, sample_rate=500.0)
     assert float(row["tray_length"]) == plan.tray_length
@@ -147,3 +149,27 @@ def test_heat_maps_are_written_whole_with_failed_points_marked(model, tmp_path):
     plot_sweep(read_rows(tmp_path / "s.csv"), tmp_path / "maps.png")
     assert (tmp_path / "maps.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["maps.png", "s.csv"]
+
+
+def test_a_file_of_another_model_or_setting_is_refused_not_resumed(model, tmp_path):
+    path = tmp_path / "s.csv"
+    run_grid(model, path)
+    other = cylinder_model(0.05, 0.05, 3)
+    with pytest.raises(InputError, match="line 2, was written with model"):
+        run_grid(other, path)
+    with pytest.raises(InputError, match="control_modes = 2, this sweep has 1"):
+        run_grid(model, path, options=SweepOptions(control_modes=1))
+
+
+def test_a_foreign_or_damaged_file_is_refused_and_left_as_it_was(model, tmp_path):
+    foreign = tmp_path / "mine.csv"
+    foreign.write_text("name,value\nalpha,1\nbeta,2")
+    with pytest.raises(InputError, match="other columns"):
+        run_grid(model, foreign)
+    assert foreign.read_text() == "name,value\nalpha,1\nbeta,2"
+    path = tmp_path / "s.csv"
+    run_grid(model, path)
+    with path.open("a") as handle:
+        handle.write("0.5,1.6\n")
+    with pytest.raises(InputError, match="line 11, has 2 cells"):
+        run_grid(model, path)

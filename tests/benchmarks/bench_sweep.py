@@ -12,9 +12,8 @@ from pathlib import Path
 from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.model_json import model_to_dict
 from sloshtray.sim.sweep_grid import sweep_points
-from sloshtray.sim.sweep_point import SweepOptions, sweep_columns
+from sloshtray.sim.sweep_point import SweepOptions, open_sweep_store
 from sloshtray.sim.sweep_runner import run_sweep
-from sloshtray.sim.sweep_store import SweepStore
 
 
 def points_per_second(
@@ -24,9 +23,10 @@ def points_per_second(
     model.container["source"] = "cylinder"
     points = sweep_points(masses, durations, [0.45], [0.234], ["tray"])
     with tempfile.TemporaryDirectory() as folder:
-        store = SweepStore(Path(folder) / "s.csv", sweep_columns(3, options))
+        record = model_to_dict(model)
+        store = open_sweep_store(Path(folder) / "s.csv", record, options)
         start = time.perf_counter()
-        run_sweep(model_to_dict(model), points, store, options, workers=workers, progress=False)
+        run_sweep(record, points, store, options, workers=workers, progress=False)
         return len(points) / (time.perf_counter() - start)
 
 
