@@ -182,7 +182,7 @@ def _compensated_path(
             break
     raise InputError(
         f"The duration {duration:g} s is too short for a {distance:g} m move on the virtual tray: "
-        f"it would pitch the container by {np.abs(unit.pitch[0]).max() * distance:.2f} rad, beyond "
+        f"it would pitch the container by {np.abs(move.pitch[0]).max():.2f} rad or more, beyond "
         "the small-angle design; choose a longer duration."
     )
 

@@ -146,7 +146,8 @@ def solve_start_configuration(
     the pose is out of reach.
     """
     target_position, target_rotation = _checked_pose(position, rotation)
-    configuration = mink.Configuration(ik_model, _checked_joints(ik_model, q_seed, "q_seed"))
+    seed = _checked_joints(ik_model, q_seed, "q_seed")
+    configuration = mink.Configuration(ik_model, seed)
     task = _tool_task(target_position, target_rotation)
     limits = [
         mink.ConfigurationLimit(ik_model),
@@ -164,8 +165,9 @@ def solve_start_configuration(
             return configuration.q.copy()
     raise InputError(
         f"The tool pose at position {_format_vector(target_position)} m is out of the UR3e's reach "
-        f"from the seed {_format_vector(configuration.q)} rad{_limit_note(ik_model, configuration.q)} "
-        f"(remaining error {position_error:.3g} m, {orientation_error:.3g} rad)."
+        f"on the arm configuration of the seed {_format_vector(seed)} rad (stopped at "
+        f"{_format_vector(configuration.q)} rad{_limit_note(ik_model, configuration.q)}, "
+        f"remaining error {position_error:.3g} m, {orientation_error:.3g} rad)."
     )
 
 
