@@ -12,7 +12,7 @@ import json
 import sys
 
 from sloshtray.identification.container import load_container
-from sloshtray.identification.fe_model import MODEL_KINDS, build_fe_model
+from sloshtray.identification.fe_model import MODEL_KINDS, build_fe_model, default_model_kind
 from sloshtray.identification.fe_transient import DEFAULT_ALPHA, DEFAULT_STEPS_PER_PERIOD
 from sloshtray.identification.files import atomic_output, check_output_paths
 from sloshtray.identification.model_source import container_spec, load_model
@@ -78,7 +78,7 @@ def run(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
     plan = plan_from_arguments(model, args)
-    kind = args.fe or ("axisymmetric" if container.kind == "axisymmetric" else "3d")
+    kind = args.fe or default_model_kind(container)
     fe_model = build_fe_model(container, kind, mesh_size=args.mesh_size)
     result = validate_plan(
         model,

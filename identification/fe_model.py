@@ -36,6 +36,11 @@ from .pendulum_model import DEFAULT_DENSITY, DEFAULT_GRAVITY
 MODEL_KINDS = ("axisymmetric", "3d")
 
 
+def default_model_kind(container: Container) -> str:
+    """The FE discretisation a container gets unless asked otherwise: axisymmetric where it can be."""
+    return "axisymmetric" if container.kind == "axisymmetric" else "3d"
+
+
 class Discretisation(Protocol):
     """What ``AxisymmetricDiscretisation`` and ``VolumeDiscretisation`` provide."""
 

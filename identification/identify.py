@@ -17,7 +17,7 @@ import numpy.typing as npt
 from .container import Container, load_container
 from .elevation_fit import fit_elevation_output
 from .errors import InputError
-from .fe_model import FEModel, build_fe_model
+from .fe_model import FEModel, build_fe_model, default_model_kind
 from .frequency_grid import FrequencyGrid, automatic_grid, user_grid
 from .harmonic_response import HarmonicResponse, harmonic_response
 from .identifiability import Identifiability, analyse_identifiability
@@ -152,7 +152,7 @@ def identify(
         frequencies_hz=None
         if frequencies_hz is None
         else tuple(float(f) for f in np.ravel(frequencies_hz)),
-        fe_model=fe_model or ("axisymmetric" if container.kind == "axisymmetric" else "3d"),
+        fe_model=fe_model or default_model_kind(container),
         mesh_size=mesh_size,
     )
     cache = IdentificationCache()

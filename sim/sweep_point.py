@@ -18,7 +18,7 @@ from sloshtray.control.planner import Plan, plan_maneuver
 from sloshtray.control.validation import validate_plan
 from sloshtray.identification.container import Container, load_container
 from sloshtray.identification.errors import SloshtrayError
-from sloshtray.identification.fe_model import build_fe_model
+from sloshtray.identification.fe_model import build_fe_model, default_model_kind
 from sloshtray.identification.model_json import model_from_dict
 from sloshtray.identification.model_source import container_source
 from sloshtray.identification.pendulum_model import PendulumModel
@@ -46,8 +46,8 @@ SIM_COLUMNS = (
     "feasible",
     "real_time_factor",
 )
-_NEEDS_CONTAINER = "--sim and --fe need"
 FE_COLUMNS = ("force_nrmse", "torque_nrmse", "peak_elevation_mm", "residual_elevation_mm")
+_NEEDS_CONTAINER = "--sim and --fe need"
 
 
 @dataclass(frozen=True)
@@ -115,6 +115,7 @@ def evaluate_point(
         row.update(_per_mode("residual_rad", summary["residual_rad"]))
         row.update(_per_mode("peak_rad", summary["peak_rad"]))
         if options.sim:
+            row["sim_feasible"] = False  # stays so when the episode refuses the plan (see error)
             row.update(_simulated(model, plan, point, options))
         if options.fe:
             row.update(_fe_checked(model, plan))
@@ -130,7 +131,8 @@ def _container(spec: str) -> Container:
 
 @functools.lru_cache(maxsize=2)
 def _fe_model(spec: str) -> Any:
-    return build_fe_model(_container(spec), "axisymmetric")
+    container = _container(spec)
+    return build_fe_model(container, default_model_kind(container))
 
 
 def _simulated(
@@ -147,8 +149,7 @@ def _simulated(
         distance=point.distance,
         options=EpisodeOptions(physics_rate=options.physics_rate, pose_rate=0.0),
     )
-    record = result.record
-    record["feasible"] = True  # run_episode refuses (InputError) a plan beyond the UR3e's limits
+    record = {**result.record, "feasible": True}  # run_episode raises on a plan beyond the limits
     return {f"sim_{c}": record.get(c) for c in SIM_COLUMNS}
 
 

@@ -173,3 +173,13 @@ def test_a_foreign_or_damaged_file_is_refused_and_left_as_it_was(model, tmp_path
         handle.write("0.5,1.6\n")
     with pytest.raises(InputError, match="line 11, has 2 cells"):
         run_grid(model, path)
+
+
+def test_a_plan_beyond_the_robot_is_recorded_infeasible_with_its_reason(model, tmp_path):
+    """Upright at 1.2 s is faster than the UR3e's pan joint allows (its robot-bound fastest is ~1.4 s)."""
+    points = sweep_points([0.3], [1.2], [0.45], [0.234], ["upright"])
+    run_grid(model, tmp_path / "s.csv", options=SweepOptions(sim=True), points=points)
+    (row,) = read_rows(tmp_path / "s.csv")
+    assert row["sim_feasible"] == "False"
+    assert "speed limit" in row["error"] and "_joint" in row["error"]
+    assert row["residual_rad_1"] != ""  # the plan's own figures are kept
