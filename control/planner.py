@@ -39,8 +39,22 @@ _RESCALE_ITERATIONS = 20  # secant steps on the distance (3 at 0.2 rad pitch, 9 
 _MAX_PITCH = 1.0  # [rad] beyond which the compensated pose is not sought (cos φ → 0)
 
 
+class TimedPlan:
+    """What every plan of a ``trajectory`` tells the same way: its method and its duration."""
+
+    @property
+    def method(self) -> str:
+        """The planning method (see maneuvers.METHODS)."""
+        return self.trajectory.method
+
+    @property
+    def duration(self) -> float:
+        """Duration of the move [s] (the hold after it not included)."""
+        return self.trajectory.duration
+
+
 @dataclass(frozen=True)
-class Plan:
+class Plan(TimedPlan):
     """A planned move: everything an episode, a validation or a plot needs.
 
     ``trajectory`` (the samples), ``tray_length`` L_T [m] (None without a tuned/untuned tray),
@@ -56,19 +70,9 @@ class Plan:
     sample_rate: float
 
     @property
-    def method(self) -> str:
-        """The planning method (see maneuvers.METHODS)."""
-        return self.trajectory.method
-
-    @property
     def distance(self) -> float:
         """Length of the move of the container origin [m]."""
         return self.summary.distance
-
-    @property
-    def duration(self) -> float:
-        """Duration of the move [s] (the hold after it not included)."""
-        return self.trajectory.duration
 
     @property
     def direction(self) -> np.ndarray:

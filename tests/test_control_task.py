@@ -228,7 +228,8 @@ def test_too_short_for_the_tolerance(model):
 
 
 def test_plan_command_with_a_task(tmp_path, capsys):
-    """``plan MODEL --task``: the files, the printed figures; an unreachable goal exits 2, no file."""
+    """``plan MODEL --task``: the files, the printed figures; a goal out of the UR3e's reach exits 2,
+    no file, and is planned for the UR10e (--robot)."""
     model_file = tmp_path / "cylinder.json"
     write_model(cylinder_model(0.04, 0.05, 3), model_file)
     out, record = tmp_path / "task.csv", tmp_path / "task.json"
@@ -244,3 +245,5 @@ def test_plan_command_with_a_task(tmp_path, capsys):
     assert cli.main([*base, *far]) == 2
     assert "out of the UR3e's reach" in capsys.readouterr().err
     assert not bad.exists()
+    assert cli.main([*base, *far, "--robot", "ur10e"]) == 0  # 0.95 m: in the UR10e's reach
+    assert bad.exists()

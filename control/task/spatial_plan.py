@@ -29,7 +29,7 @@ from scipy.spatial import cKDTree
 
 from sloshtray.control.large_pitch import hermite_integral
 from sloshtray.control.maneuvers import Design, Motion, design, flat_motion
-from sloshtray.control.planner import check_sample_rate, linear_check, sample_times
+from sloshtray.control.planner import TimedPlan, check_sample_rate, linear_check, sample_times
 from sloshtray.control.slosh_measures import amplitude as slosh_amplitude
 from sloshtray.control.slosh_measures import first_mode_period, slosh_windows
 from sloshtray.control.task import jets
@@ -113,13 +113,19 @@ class SpatialTrajectory:
 
 
 @dataclass(frozen=True)
-class SpatialPlan:
+class SpatialPlan(TimedPlan):
     """A planned task: trajectory, tray length L_T [m] (None without a tray), summary, design."""
 
     trajectory: SpatialTrajectory
     tray_length: float | None
     summary: dict[str, Any]
     design: Design
+    tray_mass: float
+    sample_rate: float
+
+    def to_record(self) -> dict[str, Any]:
+        """The JSON record of ``sloshtray plan --task ... --json``."""
+        return dict(self.summary)
 
 
 def _check_container(model: PendulumModel, task: Task) -> None:
@@ -309,7 +315,9 @@ def plan_task(
         method=method,
     )
     summary = _summary(model, plan_design, task, trajectory, constant_g)
-    return SpatialPlan(trajectory, plan_design.tray_length, summary, plan_design)
+    return SpatialPlan(
+        trajectory, plan_design.tray_length, summary, plan_design, tray_mass, sample_rate
+    )
 
 
 def _linear_check(

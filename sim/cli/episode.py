@@ -21,6 +21,8 @@ from sloshtray.arguments import float_list, positive_float
 from sloshtray.control.plan_options import add_plan_arguments, plan_from_arguments
 from sloshtray.control.planner import Plan
 from sloshtray.control.slosh_measures import first_mode_period
+from sloshtray.control.task import task_options
+from sloshtray.control.task.spatial_plan import SpatialPlan, plan_task
 from sloshtray.defaults import RESIDUAL_PERIODS
 from sloshtray.errors import InputError
 from sloshtray.files import check_outputs, write_json
@@ -33,6 +35,7 @@ from sloshtray.sim.recording.write import write_episode_recording
 from sloshtray.sim.robot.description import RobotDescription
 from sloshtray.sim.robot.joint_export import build_export, check_export_path, write_export
 from sloshtray.sim.robot.robot_options import add_robot_arguments, robot_from_arguments
+from sloshtray.sim.robot.task_reach import check_task_reach
 from sloshtray.sim.robot.workspace import TaskPlacement
 
 NAME = "episode"
@@ -68,6 +71,7 @@ def add_task_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--direction", type=float_list, default=None, help="x,y of the motion")
     parser.add_argument("--wall-thickness", type=float, default=GlassOptions.wall_thickness)
+    task_options.add_task_arguments(parser, with_start=False)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -119,8 +123,11 @@ def check_export_outputs(args: argparse.Namespace, robot: RobotDescription) -> N
 
 def prepare_task(
     args: argparse.Namespace, robot: RobotDescription
-) -> tuple[PendulumModel, Container, TaskPlacement, Plan]:
-    """The model, its glass, the task line on ``robot`` and the plan the arguments ask for."""
+) -> tuple[PendulumModel, Container, TaskPlacement | None, Plan | SpatialPlan]:
+    """The model, its glass, the task line on ``robot`` and the plan the arguments ask for; for a task
+    in 3-D (--task, --goal, --path) no line (its poses are in ``robot``'s base frame) and its plan,
+    after the check that ``robot`` reaches the whole path."""
+    task = task_options.task_from_arguments(args)
     model = load_model(args.model)
     if model.elevation is None:
         raise InputError(
@@ -135,6 +142,26 @@ def prepare_task(
         )
     container = container_of(model, args.model, "the episode needs for the glass")
     require_axisymmetric(container, "The episode needs")
+    if task is not None:
+        if args.direction is not None:
+            raise InputError("--direction is for the straight line; a task gives its own path.")
+        if task.fastest:
+            raise InputError(
+                "The episode of a task needs its duration: find the fastest with "
+                "`sloshtray plan MODEL --task FILE --fastest`, then pass --duration."
+            )
+        check_task_reach(task, robot)
+        plan = plan_task(
+            model,
+            task,
+            method=args.method,
+            tray_mass=args.tray_mass,
+            pivot_height=args.pivot_height,
+            control_modes=args.control_modes,
+            sample_rate=args.sample_rate,
+            hold=args.hold,
+        )
+        return model, container, None, plan
     placement = TaskPlacement.from_options(args.start, args.direction, args.distance, robot=robot)
     plan = plan_from_arguments(
         model,
@@ -149,7 +176,7 @@ def write_joint_files(
     args: argparse.Namespace,
     robot: RobotDescription,
     samples: tuple[np.ndarray, np.ndarray, np.ndarray],
-    plan: Plan,
+    plan: Plan | SpatialPlan,
 ) -> None:
     """--joints-out and --urscript from the joint samples (t, q, qd): both are checked against the
     arm's limits before either is written."""
@@ -209,6 +236,10 @@ def run(args: argparse.Namespace) -> int:
         value = record[key]
         text = value if isinstance(value, str) else f"{value:.4g} {unit}".rstrip()
         print(f"{label.format(robot=robot.label):<32} {text}")
+    if "via_deviation_mm" in record:  # a task in 3-D
+        print(f"{'container deviation from path':<32} {record['max_deviation_mm']:.4g} mm")
+        for k, value in enumerate(record["via_deviation_mm"]):
+            print(f"{f'  from via-point {k + 1}':<32} {value:.4g} mm")
     print(
         f"{'residual amplitude per pendulum':<32} "
         + ", ".join(f"{v:.3g}" for v in record["residual_rad"])

@@ -1,9 +1,9 @@
 """``sloshtray plan MODEL --task FILE``: plan a task in 3-D, print its figures, write CSV / JSON.
 
 Used by the ``plan`` command when a task is given (``--task`` or ``--goal``/``--path``): the task is
-checked against the UR3e's reach (IK at rest along the whole path) unless ``--no-robot-limits``,
+checked against the reach of --robot (default UR3e) (IK at rest along the whole path) unless ``--no-robot-limits``,
 planned by :func:`~sloshtray.control.task.spatial_plan.plan_task` (``--fastest``: within the tilt,
-acceleration, deviation and the UR3e's joint speed and torque limits along the 3-D path), printed,
+acceleration, deviation and the robot's joint speed and torque limits along the 3-D path), printed,
 and written (every file atomically, after all the work).
 """
 
@@ -61,11 +61,13 @@ def run_task_plan(args: argparse.Namespace, model: PendulumModel, task: Task, op
     """Plan the task (fastest if asked), print, write the requested files."""
     check = None
     if not args.no_robot_limits:
+        from sloshtray.sim.robot.robot_options import robot_from_arguments
         from sloshtray.sim.robot.task_reach import TaskFeasibility, check_task_reach
 
-        check_task_reach(task)
+        robot = robot_from_arguments(args)
+        check_task_reach(task, robot)
         if task.fastest:
-            check = TaskFeasibility.for_model(args.model, model)
+            check = TaskFeasibility.for_model(args.model, model, robot)
     duration, bound = task.duration, None
     rate = args.sample_rate if check is None else check.sample_rate
     if task.fastest:

@@ -202,6 +202,31 @@ class EpisodeMetrics:
         return record_of(self)
 
 
+def run_figures(
+    traces: EpisodeTraces,
+    *,
+    joint_speed_ratio: float,
+    torque_ratio: float,
+    physics_rate: float,
+    physics_seconds: float,
+    wall_seconds: float,
+) -> dict[str, float]:
+    """The tracking, joint and timing figures of any episode (fields of :class:`EpisodeMetrics`)."""
+    sim_seconds = float(traces.t[-1] - traces.t[0])
+    return {
+        "max_tracking_error_mm": 1e3 * float(position_errors(traces).max()),
+        "max_orientation_error_mrad": 1e3 * float(orientation_errors(traces).max()),
+        "max_joint_speed_ratio": joint_speed_ratio,
+        "max_joint_speed": float(np.abs(traces.joint_velocities).max()),
+        "sim_seconds": sim_seconds,
+        "wall_seconds": wall_seconds,
+        "real_time_factor": sim_seconds / wall_seconds if wall_seconds > 0 else float("inf"),
+        "max_torque_ratio": torque_ratio,
+        "physics_rate_hz": physics_rate,
+        "physics_real_time_factor": sim_seconds / physics_seconds,
+    }
+
+
 def episode_record(
     model: PendulumModel,
     traces: EpisodeTraces,
@@ -210,11 +235,7 @@ def episode_record(
     distance: float,
     tray_mass: float,
     method: str,
-    joint_speed_ratio: float,
-    torque_ratio: float,
-    physics_rate: float,
-    physics_seconds: float,
-    wall_seconds: float,
+    figures: dict[str, float],
     damping_ratios: np.ndarray | None = None,
 ) -> EpisodeMetrics:
     """The metrics of one episode (see :class:`EpisodeMetrics`).
@@ -229,7 +250,6 @@ def episode_record(
     peak_eta, residual_eta = peak_and_residual(traces.t, elevation, move_duration, period)
     linear = linear_prediction(model, traces, damping_ratios)
     embedding, embedding_each = embedding_errors(traces.pendulum_angles, linear)
-    sim_seconds = float(traces.t[-1] - traces.t[0])
     return EpisodeMetrics(
         method=method,
         distance=distance,
@@ -241,16 +261,7 @@ def episode_record(
         residual_rad=residual_rad,
         max_pitch=float(np.abs(traces.pitch).max()),
         max_lateral_rad=float(np.abs(traces.lateral_angles).max()),
-        max_tracking_error_mm=1e3 * float(position_errors(traces).max()),
-        max_orientation_error_mrad=1e3 * float(orientation_errors(traces).max()),
-        max_joint_speed_ratio=joint_speed_ratio,
-        max_joint_speed=float(np.abs(traces.joint_velocities).max()),
         embedding_rms=embedding,
         embedding_rms_per_pendulum=embedding_each,
-        sim_seconds=sim_seconds,
-        wall_seconds=wall_seconds,
-        real_time_factor=sim_seconds / wall_seconds if wall_seconds > 0 else float("inf"),
-        max_torque_ratio=torque_ratio,
-        physics_rate_hz=physics_rate,
-        physics_real_time_factor=sim_seconds / physics_seconds,
+        **figures,
     )

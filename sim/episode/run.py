@@ -39,9 +39,11 @@ from sloshtray.sim.episode.metrics import (
     EpisodeTraces,
     episode_record,
     liquid_reaction,
+    run_figures,
 )
 from sloshtray.sim.episode.scene import Scene, build_scene
 from sloshtray.sim.episode.setup_cache import cached_setup, setup_key
+from sloshtray.sim.episode.task_metrics import TaskMetrics, task_record
 from sloshtray.sim.robot.description import RobotDescription, load_robot
 from sloshtray.sim.robot.ik_tracker import (
     JointTrajectory,
@@ -75,7 +77,7 @@ class EpisodeOptions:
 class EpisodeResult:
     """What an episode produced: the metrics, the traces and the timings [s] of its stages."""
 
-    metrics: EpisodeMetrics
+    metrics: EpisodeMetrics | TaskMetrics
     traces: EpisodeTraces
     joint_trajectory: JointTrajectory
     scene: Scene
@@ -306,7 +308,7 @@ def _settle(scene: Scene, q_start: np.ndarray, hold_torque: np.ndarray) -> None:
 
 def run_episode(
     model: PendulumModel,
-    plan: Plan,
+    plan: Plan | SpatialPlan,
     inner_profile: npt.ArrayLike,
     *,
     placement: TaskPlacement | None = None,
@@ -353,26 +355,40 @@ def run_episode(
         positions,
         rotations,
         substeps,
-        placement.direction,
+        np.array([1.0, 0.0, 0.0]) if placement is None else placement.direction,
         options.pose_rate,
     )
     physics_seconds = time.perf_counter() - physics_start
 
     metrics_start = time.perf_counter()
-    metrics = episode_record(
-        model,
+    figures = run_figures(
         traces,
-        move_duration=trajectory.duration,
-        distance=plan.distance,
-        tray_mass=plan.tray_mass,
-        method=plan.method,
         joint_speed_ratio=speed_ratio,
         torque_ratio=torque_ratio,
         physics_rate=substeps / dt,
         physics_seconds=physics_seconds,
         wall_seconds=time.perf_counter() - wall_start,
-        damping_ratios=damping,
     )
+    if isinstance(plan, SpatialPlan):
+        metrics = task_record(
+            model,
+            traces,
+            summary=plan.summary,
+            tray_mass=plan.tray_mass,
+            figures=figures,
+            damping_ratios=damping,
+        )
+    else:
+        metrics = episode_record(
+            model,
+            traces,
+            move_duration=trajectory.duration,
+            distance=plan.distance,
+            tray_mass=plan.tray_mass,
+            method=plan.method,
+            figures=figures,
+            damping_ratios=damping,
+        )
     metrics_seconds = time.perf_counter() - metrics_start
     timings = {
         "build": build_seconds,

@@ -2,8 +2,10 @@
 
 For an axisymmetric container the m = 1 sloshing field has two components, along the container's x
 and y axes. MuJoCo's pendulums swing on two hinges: about y (φ_i of the x axis, the paper's sign) and
-about x (minus φ_i of the y axis, whose tilt is about −x). Each axis is driven by its component of the
-specific force f' = Rᵀ (a_O + g e_z) in the (tilted, yawed) container frame; the pendulum amplitude is
+about x (minus φ_i of the y axis, whose tilt is about −x); they turn with the container's yaw, the
+liquid (and a point mass on two hinges) does not, so the swing is measured in the tilt frame R_t of
+R = R_t Rz(ψ) (:func:`tilt_frames`). Each axis is driven by its component of the specific force
+f' = R_tᵀ (a_O + g e_z); the pendulum amplitude is
 that of the spherical pendulum, √(Σ_axes φ_i² + (φ̇_i/ω_i)²), and the wall elevation is the largest
 over the perimeter, hypot(Δη_x, Δη_y). Windows and measures as for the straight line
 (:mod:`~sloshtray.control.slosh_measures`).
@@ -25,22 +27,45 @@ from sloshtray.control.slosh_measures import (
 from sloshtray.identification.pendulum_model import PendulumModel
 from sloshtray.sim.episode.metrics import (
     EpisodeTraces,
-    orientation_errors,
-    position_errors,
     second_difference,
 )
 
 
+class TaskMetrics(dict):
+    """The flat record of a task's episode (a dict; ``to_record`` as for the straight line's metrics)."""
+
+    def to_record(self) -> dict[str, Any]:
+        """The JSON-ready record."""
+        return dict(self)
+
+
+def tilt_frames(rotation: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The tilt R_t (T, 3, 3) and the yaw ψ (T,) [rad] of container frames R = R_t Rz(ψ).
+
+    R_t is the smallest rotation taking e_z to the glass axis a = R e_z (Rodrigues about e_z × a, as
+    the planner tilts): R_t = I + [v]× + [v]×²/(1 + a_z), v = e_z × a.
+    """
+    a = rotation[:, :, 2]
+    v = np.column_stack([-a[:, 1], a[:, 0], np.zeros(len(a))])
+    skew = np.zeros_like(rotation)
+    skew[:, 0, 2], skew[:, 1, 2] = v[:, 1], -v[:, 0]
+    skew[:, 2, 0], skew[:, 2, 1] = -v[:, 1], v[:, 0]
+    tilt = np.eye(3) + skew + skew @ skew / (1.0 + a[:, 2])[:, None, None]
+    yawed = np.einsum("tji,tjk->tik", tilt, rotation)
+    return tilt, np.arctan2(yawed[:, 1, 0], yawed[:, 0, 0])
+
+
 def specific_force(traces: EpisodeTraces, g: float) -> np.ndarray:
-    """f' (T, 3) [m/s²] in the container frame, from MuJoCo's container motion (second differences)."""
+    """f' (T, 3) [m/s²] in the tilt frame, from MuJoCo's container motion (second differences)."""
     acceleration = second_difference(traces.container_position, traces.t)
     acceleration[:, 2] += g
-    return np.einsum("tji,tj->ti", traces.container_rotation, acceleration)
+    tilt, _ = tilt_frames(traces.container_rotation)
+    return np.einsum("tji,tj->ti", tilt, acceleration)
 
 
 def angular_acceleration(traces: EpisodeTraces) -> np.ndarray:
-    """Ω̇ (T, 3) [rad/s²] in the container frame: the body rate vee(Rᵀ Ṙ), differentiated."""
-    R = traces.container_rotation
+    """Ω̇ (T, 3) [rad/s²] of the tilt frame, in it: the body rate vee(R_tᵀ Ṙ_t), differentiated."""
+    R, _ = tilt_frames(traces.container_rotation)
     rate = np.gradient(R, traces.t, axis=0)
     skew = np.einsum("tji,tjk->tik", R, rate)
     omega = 0.5 * np.column_stack(
@@ -54,15 +79,22 @@ def angular_acceleration(traces: EpisodeTraces) -> np.ndarray:
 
 
 def axis_states(traces: EpisodeTraces) -> tuple[np.ndarray, np.ndarray]:
-    """Pendulum angles and rates (T, N, 2) of the x and y axes in the container frame."""
-    lateral_rates = np.gradient(traces.lateral_angles, traces.t, axis=0)
-    angles = np.stack([traces.pendulum_angles, -traces.lateral_angles], axis=-1)
-    rates = np.stack([traces.pendulum_rates, -lateral_rates], axis=-1)
-    return angles, rates
+    """Pendulum angles and rates (T, N, 2) of the x and y axes of the tilt frame.
+
+    MuJoCo's hinges turn with the container's yaw; the swing (φ along the container's x, y) is a
+    horizontal vector, turned by Rz(ψ) into the tilt frame, which does not yaw: the frame the linear
+    model holds in, since the liquid does not follow a turn about the glass axis.
+    """
+    _, yaw = tilt_frames(traces.container_rotation)
+    c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
+    along_x, along_y = traces.pendulum_angles, -traces.lateral_angles
+    angles = np.stack([c * along_x - s * along_y, s * along_x + c * along_y], axis=-1)
+    return angles, np.gradient(angles, traces.t, axis=0)
 
 
 def axis_elevations(model: PendulumModel, traces: EpisodeTraces) -> np.ndarray:
-    """Δη (T, P, 2) [m] at the model's elevation points of the x field and of the y field."""
+    """Δη (T, P, 2) [m] at the model's elevation points of the x field and of the y field (tilt
+    frame)."""
     assert model.elevation is not None
     angles, _ = axis_states(traces)
     force = specific_force(traces, model.g)
@@ -71,17 +103,27 @@ def axis_elevations(model: PendulumModel, traces: EpisodeTraces) -> np.ndarray:
     )
 
 
+def container_elevations(model: PendulumModel, traces: EpisodeTraces) -> np.ndarray:
+    """:func:`axis_elevations` (T, P, 2) [m] turned back into the container's (yawed) x and y axes,
+    the frame of MuJoCo's hinges and of the glass body (the m = 1 field's pair turns as a vector)."""
+    elevations = axis_elevations(model, traces)
+    _, yaw = tilt_frames(traces.container_rotation)
+    c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
+    x, y = elevations[..., 0], elevations[..., 1]
+    return np.stack([c * x + s * y, -s * x + c * y], axis=-1)
+
+
 def task_record(
     model: PendulumModel,
     traces: EpisodeTraces,
     *,
     summary: dict[str, Any],
     tray_mass: float,
-    joint_speed_ratio: float,
-    wall_seconds: float,
+    figures: dict[str, float],
     damping_ratios: np.ndarray | None = None,
-) -> dict[str, Any]:
-    """The flat JSON record of a task's episode (keys as for the straight line where they apply)."""
+) -> TaskMetrics:
+    """The flat JSON record of a task's episode (keys as for the straight line where they apply;
+    ``figures``: :func:`~sloshtray.sim.episode.metrics.run_figures`)."""
     omega, period = model.natural_frequencies, first_mode_period(model)
     duration = float(summary["duration"])
     angles, rates = axis_states(traces)
@@ -106,30 +148,22 @@ def task_record(
         axis=-1,
     )
     axis = traces.container_rotation[:, :, 2]
-    sim_seconds = float(traces.t[-1] - traces.t[0])
-    speed = np.abs(traces.joint_velocities)
-    return {
-        "task": summary["task"],
-        "method": summary["method"],
-        "duration": duration,
-        "path_length": summary["path_length"],
-        "turn": summary["turn"],
-        "tray_mass": tray_mass,
-        "residual_elevation_mm": 1e3 * float(residual_eta),
-        "peak_elevation_mm": 1e3 * float(peak_eta),
-        "peak_rad": peak.tolist(),
-        "residual_rad": residual.tolist(),
-        "max_pitch": float(np.arccos(np.clip(axis[:, 2], -1.0, 1.0)).max()),
-        "max_tracking_error_mm": 1e3 * float(position_errors(traces).max()),
-        "max_orientation_error_mrad": 1e3 * float(orientation_errors(traces).max()),
-        "max_deviation_mm": summary["max_deviation_mm"],
-        "via_deviation_mm": summary["via_deviation_mm"],
-        "goal_error_mm": 1e3
+    return TaskMetrics(
+        task=summary["task"],
+        method=summary["method"],
+        duration=duration,
+        path_length=summary["path_length"],
+        turn=summary["turn"],
+        tray_mass=tray_mass,
+        residual_elevation_mm=1e3 * float(residual_eta),
+        peak_elevation_mm=1e3 * float(peak_eta),
+        peak_rad=peak.tolist(),
+        residual_rad=residual.tolist(),
+        max_pitch=float(np.arccos(np.clip(axis[:, 2], -1.0, 1.0)).max()),
+        max_deviation_mm=summary["max_deviation_mm"],
+        via_deviation_mm=summary["via_deviation_mm"],
+        goal_error_mm=1e3
         * float(np.linalg.norm(traces.container_position[-1] - traces.target_position[-1])),
-        "max_joint_speed_ratio": joint_speed_ratio,
-        "max_joint_speed": float(speed.max()),
-        "embedding_rms": nrmse(linear, angles),
-        "sim_seconds": sim_seconds,
-        "wall_seconds": wall_seconds,
-        "real_time_factor": sim_seconds / wall_seconds if wall_seconds > 0 else float("inf"),
-    }
+        embedding_rms=nrmse(linear, angles),
+        **figures,
+    )

@@ -7,7 +7,9 @@ and ``/joints/actual/<joint>`` the joint angles [rad]; ``/slosh/phi_<i>`` MuJoCo
 [rad] and ``/slosh/elevation/<k>`` the surface elevation [mm] at the model's points;
 ``/forces/force/<axis>`` [N] and ``/forces/torque/<axis>`` [N m] the liquid's reaction on the container,
 carried to the flange (torque about the flange centre, world axes); ``/tracking/position_mm`` and ``/tracking/orientation_mrad``.
-Everything is on the time line ``time`` in seconds, sent as whole columns. The blueprint is saved
+A task in 3-D adds the hinges about x ``/slosh/phi_<i>_x``, the y field's elevation
+``/slosh/elevation_y/<k>`` and the container's tilt towards +x and +y ``/tilt/x``, ``/tilt/y`` [rad];
+its free surface tilts in 2-D. Everything is on the time line ``time`` in seconds, sent as whole columns. The blueprint is saved
 into the file, so the recording opens arranged; nothing opens a window.
 """
 
@@ -41,14 +43,16 @@ TIMELINE = "time"
 APPLICATION_ID = "sloshtray"
 
 
-def episode_blueprint() -> rrb.Blueprint:
-    """3-D view on the left, the four groups of plots stacked on the right."""
+def episode_blueprint(with_tilt: bool = False) -> rrb.Blueprint:
+    """3-D view on the left, the groups of plots stacked on the right (the tilt's: a task in 3-D)."""
+    tilt = [rrb.TimeSeriesView(name="container tilt [rad]", origin="/tilt")] if with_tilt else []
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Spatial3DView(name="scene", origin=WORLD),
             rrb.Vertical(
                 rrb.TimeSeriesView(name="joint angles [rad]", origin="/joints"),
                 rrb.TimeSeriesView(name="slosh", origin="/slosh"),
+                *tilt,
                 rrb.TimeSeriesView(name="liquid reaction on the container", origin="/forces"),
                 rrb.TimeSeriesView(name="tracking errors", origin="/tracking"),
             ),
@@ -90,6 +94,7 @@ def _log_free_surface(
     t: np.ndarray,
     elevation: np.ndarray,
     pose_times: np.ndarray,
+    cross_elevation: np.ndarray | None = None,
 ) -> None:
     body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, surface.body)
     entity = f"{body_entity(model, body)}/free_surface"
@@ -108,14 +113,23 @@ def _log_free_surface(
     if a == b:
         return
     eta = np.column_stack([np.interp(pose_times, t, elevation[:, k]) for k in (a, b)])
-    slope = (eta[:, 0] - eta[:, 1]) / (surface.points[a, 0] - surface.points[b, 0])
-    half = -0.5 * np.arctan(slope)  # rotation about +y lowers +x for a positive angle
-    quaternions = np.column_stack([0 * half, np.sin(half), 0 * half, np.cos(half)])  # x, y, z, w
+    span = surface.points[a, 0] - surface.points[b, 0]
+    slope = (eta[:, 0] - eta[:, 1]) / span
+    cross = np.zeros_like(slope)  # the y field's slope along y (its wall points are the x field's)
+    if cross_elevation is not None:
+        cross_eta = [np.interp(pose_times, t, cross_elevation[:, k]) for k in (a, b)]
+        cross = (cross_eta[0] - cross_eta[1]) / span
+    # The plane z = s_x x + s_y y: e_z turned about (s_y, −s_x, 0) by atan(hypot(s_x, s_y)).
+    tilt = np.hypot(slope, cross)
+    scale = np.sin(0.5 * np.arctan(tilt)) / np.where(tilt > 0, tilt, 1.0)
+    quaternions = np.column_stack(
+        [scale * cross, -scale * slope, 0 * tilt, np.cos(0.5 * np.arctan(tilt))]
+    )  # x, y, z, w
     rec.send_columns(
         entity,
         indexes=[rr.TimeColumn(TIMELINE, duration=pose_times)],
         columns=rr.Transform3D.columns(
-            translation=np.column_stack([0 * half, 0 * half, eta.mean(axis=1)]),
+            translation=np.column_stack([0 * tilt, 0 * tilt, eta.mean(axis=1)]),
             quaternion=quaternions,
         ),
     )
@@ -129,15 +143,21 @@ def log_episode(
     joint_names: list[str],
     bodies: BodySamples,
     surface: FreeSurface | None = None,
+    cross_elevation: np.ndarray | None = None,
 ) -> None:
-    """Log one episode into ``rec``: static geometry first, then every trace as a column."""
+    """Log one episode into ``rec``: static geometry first, then every trace as a column.
+
+    ``cross_elevation`` (T, P) [m] is the elevation field of the container's y axis at the same
+    points (a task in 3-D): the free surface then tilts in 2-D, and the hinges about x, the
+    container's tilt about both axes and this field are logged too.
+    """
     rec.log(WORLD, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     log_static_geoms(rec, model)
     log_body_poses(
         rec, model, bodies.bodies, bodies.t, bodies.positions, bodies.quaternions, TIMELINE
     )
     if surface is not None:
-        _log_free_surface(rec, model, surface, traces.t, elevation, bodies.t)
+        _log_free_surface(rec, model, surface, traces.t, elevation, bodies.t, cross_elevation)
     rec.log(
         f"{WORLD}/paths/planned",
         rr.LineStrips3D([traces.target_position], colors=[[80, 160, 255]], radii=[0.0015]),
@@ -158,6 +178,17 @@ def log_episode(
         _series(rec, f"/slosh/phi_{i + 1}", f"φ_{i + 1} [rad]", t, traces.pendulum_angles[:, i])
     for k in range(elevation.shape[1]):
         _series(rec, f"/slosh/elevation/{k}", f"Δη point {k} [mm]", t, 1e3 * elevation[:, k])
+    if cross_elevation is not None:
+        for i in range(traces.lateral_angles.shape[1]):
+            name = f"φ_{i + 1} about x [rad]"
+            _series(rec, f"/slosh/phi_{i + 1}_x", name, t, traces.lateral_angles[:, i])
+        for k in range(cross_elevation.shape[1]):
+            name = f"Δη_y point {k} [mm]"
+            _series(rec, f"/slosh/elevation_y/{k}", name, t, 1e3 * cross_elevation[:, k])
+        axis = traces.container_rotation[:, :, 2]
+        for k, label in enumerate("xy"):
+            tilt = np.arctan2(axis[:, k], axis[:, 2])
+            _series(rec, f"/tilt/{label}", f"tilt towards +{label} [rad]", t, tilt)
     for k, axis in enumerate("xyz"):
         _series(rec, f"/forces/force/{axis}", f"F_{axis} [N]", t, traces.liquid_force[:, k])
         _series(rec, f"/forces/torque/{axis}", f"M_{axis} [N m]", t, traces.liquid_torque[:, k])
@@ -179,18 +210,20 @@ def write_recording(
     joint_names: list[str],
     bodies: BodySamples,
     surface: FreeSurface | None = None,
+    cross_elevation: np.ndarray | None = None,
     name: str = "episode",
 ) -> None:
     """Write the episode's .rrd file (whole or not at all), with its blueprint.
 
     Each file gets its own recording id (the viewer merges recordings that share one) and is
-    named ``name`` in the viewer (the command that wrote it).
+    named ``name`` in the viewer (the command that wrote it); ``cross_elevation``: see
+    log_episode.
     """
     rec = rr.RecordingStream(APPLICATION_ID, recording_id=uuid.uuid4(), send_properties=False)
     with atomic_path(path) as tmp:
-        rec.save(tmp, default_blueprint=episode_blueprint())
+        rec.save(tmp, default_blueprint=episode_blueprint(cross_elevation is not None))
         rec.send_recording_name(name)
-        log_episode(rec, model, traces, elevation, joint_names, bodies, surface)
+        log_episode(rec, model, traces, elevation, joint_names, bodies, surface, cross_elevation)
         rec.flush()
         rec.disconnect()
 
@@ -205,6 +238,7 @@ def write_episode_recording(
     """The .rrd of an episode ``result`` of ``model`` in ``container``'s glass (poses needed)."""
     from sloshtray.errors import InputError
     from sloshtray.sim.episode.metrics import surface_elevation
+    from sloshtray.sim.episode.task_metrics import TaskMetrics, container_elevations
 
     if result.bodies is None:
         raise InputError(
@@ -215,13 +249,17 @@ def write_episode_recording(
         radius=container.free_surface_radius,
         points=model.elevation.points,
     )
+    elevation, cross = surface_elevation(model, result.traces), None
+    if isinstance(result.metrics, TaskMetrics):  # a task in 3-D: the fields of both axes
+        elevation, cross = np.moveaxis(container_elevations(model, result.traces), -1, 0)
     write_recording(
         path,
         result.scene.physics.model.ptr,
         result.traces,
-        surface_elevation(model, result.traces),
+        elevation,
         list(result.scene.robot.joints),
         result.bodies,
         surface,
+        cross,
         name=name,
     )

@@ -1,8 +1,9 @@
-"""Can the UR3e serve a task? Its reach along the whole 3-D path, and its limits for ``--fastest``.
+"""Can the robot (default UR3e) serve a task? Its reach along the whole 3-D path, and its limits for
+``--fastest``.
 
 :func:`check_task_reach` solves the IK at rest (container upright, at the task's yaw) at points along
-the path, from ``home``'s arm configuration, and refuses the first point out of reach in one
-sentence. :class:`TaskFeasibility` judges a planned task as the episode runs it (mink IK along the
+the path, from ``home``'s arm configuration turned towards the start, and refuses the first point out
+of reach in one sentence. :class:`TaskFeasibility` judges a planned task as the episode runs it (mink IK along the
 3-D poses at the joint speed limits, joint torques by inverse dynamics): the straight line's
 :class:`~sloshtray.sim.robot.feasibility.RobotFeasibility`, which takes a task's world poses as they are.
 """
@@ -17,7 +18,7 @@ from sloshtray.errors import InputError
 from sloshtray.identification.geometry.container import load_container
 from sloshtray.identification.model_source import container_spec
 from sloshtray.identification.pendulum_model import PendulumModel
-from sloshtray.sim.robot.description import load_robot
+from sloshtray.sim.robot.description import RobotDescription, load_robot
 from sloshtray.sim.robot.feasibility import RobotFeasibility
 from sloshtray.sim.robot.ik_tracker import build_ik_model, robot_label, solve_start_configuration
 from sloshtray.sim.robot.seeds import task_seed
@@ -32,13 +33,16 @@ def yaw_rotation(yaw: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-def check_task_reach(task: Task, ik_model: mujoco.MjModel | None = None) -> np.ndarray:
-    """Joint angles (6,) at the task's start; InputError naming the first point out of the UR3e's reach.
+def check_task_reach(
+    task: Task, robot: RobotDescription | None = None, ik_model: mujoco.MjModel | None = None
+) -> np.ndarray:
+    """Joint angles (n,) at the task's start; InputError naming the first point out of ``robot``'s
+    reach (default: the UR3e; the task's points are in its base frame).
 
     The arm starts from :func:`task_seed` of the start and follows the path on that configuration;
-    ``ik_model`` defaults to the glass's default tool mount.
+    ``ik_model`` defaults to the glass's default tool mount on ``robot``.
     """
-    robot = load_robot()
+    robot = robot or load_robot()
     if ik_model is None:
         ik_model = build_ik_model(DEFAULT_TOOL_POSITION, DEFAULT_TOOL_ROTATION, robot)
     q = task_seed(robot.home, task.start)
@@ -63,11 +67,14 @@ def check_task_reach(task: Task, ik_model: mujoco.MjModel | None = None) -> np.n
 
 
 class TaskFeasibility(RobotFeasibility):
-    """RobotFeasibility for tasks, with the reach check of the whole path."""
+    """RobotFeasibility for tasks (whose poses are in the world already: no task line)."""
 
     @classmethod
-    def for_model(cls, spec: str, model: PendulumModel) -> TaskFeasibility:
-        """The feasibility check of the glass ``model`` was identified from (axisymmetric only)."""
+    def for_model(
+        cls, spec: str, model: PendulumModel, robot: RobotDescription | None = None
+    ) -> TaskFeasibility:
+        """The feasibility check of the glass ``model`` was identified from (axisymmetric only) on
+        ``robot`` (default: the UR3e)."""
         needed_for = "the robot's limits need (or pass --no-robot-limits)"
         container = load_container(container_spec(spec, model.container, needed_for))
         if container.kind != "axisymmetric":
@@ -75,8 +82,4 @@ class TaskFeasibility(RobotFeasibility):
                 f"The robot limits need an axisymmetric glass; container {container.name!r} is a "
                 f"{container.kind}: pass --no-robot-limits."
             )
-        return cls(model, container.rim_profile())
-
-    def check_reach(self, task: Task) -> np.ndarray:
-        """See :func:`check_task_reach`."""
-        return check_task_reach(task, self.ik_model)
+        return cls(model, container.rim_profile(), robot=robot)
