@@ -17,13 +17,7 @@ are imported lazily (PEP 562), so ``import sloshtray`` stays fast and pulls in n
 from __future__ import annotations
 
 import importlib
-from importlib.metadata import PackageNotFoundError, version
 from typing import Any
-
-try:
-    __version__ = version("sloshtray")
-except PackageNotFoundError:  # a checkout that is not installed
-    __version__ = "0+unknown"
 
 _API: dict[str, str] = {
     "load_container": "sloshtray.identification.geometry.container",
@@ -45,8 +39,21 @@ _API: dict[str, str] = {
 __all__ = ["__version__", *_API]
 
 
+def _installed_version() -> str:
+    """The installed distribution's version (importlib.metadata is slow to import: only on use)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("sloshtray")
+    except PackageNotFoundError:  # a checkout that is not installed
+        return "0+unknown"
+
+
 def __getattr__(name: str) -> Any:
-    """Import a public name on first use (PEP 562)."""
+    """Import a public name on first use (PEP 562); ``__version__`` is read on first use too."""
+    if name == "__version__":
+        globals()[name] = value = _installed_version()
+        return value
     module = _API.get(name)
     if module is None:
         raise AttributeError(f"module 'sloshtray' has no attribute {name!r}")

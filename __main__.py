@@ -2,6 +2,6 @@
 
 import sys
 
-from sloshtray.sim.cli import main
+from sloshtray.sim.cli.console import main
 
 sys.exit(main())

@@ -21,3 +21,15 @@ PHYSICS_RATE = 1000.0  # [Hz] MuJoCo step rate
 MAX_PITCH = 0.35  # [rad] --fastest limit
 MAX_ACCELERATION = 5.0  # [m/s^2] --fastest limit
 RESIDUAL_PERIODS = 3  # the residual window: this many first-mode periods after the move
+WALL_THICKNESS = 0.002  # [m] the simulated glass's wall
+
+# The choices the option declarations offer (kept here, light, so that ``--help`` imports no
+# numerical stack; the modules that implement them check against the same tuples).
+METHODS = ("tray", "tray-robust", "tray-untuned", "upright", "zv", "zvd", "waiter")
+MODEL_KINDS = ("axisymmetric", "3d")
+
+# The FE transient (validate):
+HHT_ALPHA = -0.05  # slight numerical damping (ρ∞ = 0.905)
+# Of the 3rd mode: the tray's FE residual on the Martini glass converges to 0.4 % (halving the step
+# changes it by 0.36 %; 128 left it 6.7 % high, 256 1.7 %); 128 a period up to 4x its frequency.
+STEPS_PER_PERIOD = 512

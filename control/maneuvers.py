@@ -25,10 +25,9 @@ from sloshtray.control.rest_to_rest import shaped_transition, transition
 from sloshtray.control.robust_time_law import null_coefficients, nulling_transition
 from sloshtray.control.tray_system import check_control_modes, check_tray, tray_system
 from sloshtray.control.tray_tuning import TrayTuning, tune_tray_length
+from sloshtray.defaults import METHODS
 from sloshtray.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
-
-METHODS = ("tray", "tray-robust", "tray-untuned", "upright", "zv", "zvd", "waiter")
 
 # Impulse amplitudes and delays in half periods of the first mode (Singer & Seering's ZV, ZVD).
 _SHAPERS = {"zv": ((0.5, 0.5), (0.0, 1.0)), "zvd": ((0.25, 0.5, 0.25), (0.0, 1.0, 2.0))}

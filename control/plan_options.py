@@ -8,12 +8,14 @@ DESIGN.md's command line: ``[--distance 0.45] [--duration 1.6] [--tray-mass 0.3]
 from __future__ import annotations
 
 import argparse
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from sloshtray import defaults
-from sloshtray.control.maneuvers import METHODS
-from sloshtray.control.planner import Plan, plan_maneuver
-from sloshtray.identification.pendulum_model import PendulumModel
+from sloshtray.defaults import METHODS
+
+if TYPE_CHECKING:  # light on purpose: every planning command's parser declares these options
+    from sloshtray.control.planner import Plan
+    from sloshtray.identification.pendulum_model import PendulumModel
 
 
 def add_plan_arguments(
@@ -75,4 +77,6 @@ def plan_options(args: argparse.Namespace) -> dict[str, Any]:
 
 def plan_from_arguments(model: PendulumModel, args: argparse.Namespace, **extra: Any) -> Plan:
     """Plan the move the options ask for; ``extra`` keywords (e.g. hold, direction) pass through."""
+    from sloshtray.control.planner import plan_maneuver
+
     return plan_maneuver(model, **plan_options(args), **extra)

@@ -39,6 +39,26 @@ def test_a_command_imports_only_its_own_module():
     assert loaded.stdout.strip() == "['sloshtray.sim.cli.plan']"
 
 
+HEAVY = ("numpy", "scipy", "mujoco", "dm_control", "mink", "skfem", "gmsh", "rerun", "matplotlib")
+
+
+def test_help_of_every_command_imports_no_numerical_stack():
+    # A fresh interpreter, as the console script starts: `sloshtray --help` and every
+    # `sloshtray COMMAND --help` declare their options without importing numpy, SciPy, MuJoCo, ...
+    code = (
+        "import contextlib, io, sys\n"
+        "from sloshtray.sim.cli import COMMANDS, main\n"
+        "for words in [['--help'], *([name, '--help'] for name in COMMANDS)]:\n"
+        "    with contextlib.redirect_stdout(io.StringIO()), contextlib.suppress(SystemExit):\n"
+        "        main(words)\n"
+        f"print(sorted({{m.split('.')[0] for m in sys.modules}} & set({HEAVY!r})))"
+    )
+    loaded = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    )
+    assert loaded.stdout.strip() == "[]"
+
+
 def test_version_is_the_package_version(capsys):
     with pytest.raises(SystemExit) as exit_info:
         main(["--version"])

@@ -41,6 +41,22 @@ def test_ctrl_c_during_start_up_is_quiet_and_exits_130():
     assert "Traceback" not in err and err.strip() == "sloshtray episode: interrupted"
 
 
+def test_ctrl_c_before_main_is_quiet_and_exits_130():
+    # The console script imports sloshtray.sim.cli.console first; a SIGINT between that import and
+    # main() (or after it) used to print a KeyboardInterrupt traceback.
+    code = (
+        "import os, signal, time\n"
+        "from sloshtray.sim.cli.console import main\n"
+        "os.kill(os.getpid(), signal.SIGINT)\n"
+        "time.sleep(30)\n"
+    )
+    process = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=60
+    )
+    assert process.returncode == 130
+    assert process.stderr == "sloshtray: interrupted\n"
+
+
 def test_sigterm_while_writing_leaves_no_temporary_file(tmp_path):
     model = tmp_path / "model.json"
     write_model(cylinder_model(0.04, 0.05, 3), model)

@@ -10,10 +10,12 @@ from __future__ import annotations
 import argparse
 from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from sloshtray.control.task.task import Task, load_task, task_from_mapping
 from sloshtray.errors import InputError
+
+if TYPE_CHECKING:  # light on purpose: the plan command's parser declares these options
+    from sloshtray.control.task.task import Task
 
 
 def _numbers(text: str) -> list[float]:
@@ -50,6 +52,8 @@ def add_task_arguments(parser: argparse.ArgumentParser, *, with_start: bool) -> 
 
 def task_from_arguments(args: argparse.Namespace) -> Task | None:
     """The task the options ask for, or None for the straight line of --distance."""
+    from sloshtray.control.task.task import load_task, task_from_mapping
+
     fields: dict[str, Any] = {}
     for name in ("goal", "via", "yaw", "path", "tolerance"):
         if getattr(args, name) is not None:

@@ -18,12 +18,8 @@ import numpy as np
 from sloshtray.control.pendulum_reactions import PendulumReactions, pendulum_reactions
 from sloshtray.control.planner import Plan
 from sloshtray.control.slosh_measures import first_mode_period, nrmse, peak_and_residual
-from sloshtray.identification.fe.transient import (
-    DEFAULT_ALPHA,
-    DEFAULT_STEPS_PER_PERIOD,
-    FETransientResult,
-    simulate_fe_transient,
-)
+from sloshtray.defaults import HHT_ALPHA, STEPS_PER_PERIOD
+from sloshtray.identification.fe.transient import FETransientResult, simulate_fe_transient
 from sloshtray.identification.pendulum_model import PendulumModel
 from sloshtray.records import record_of
 
@@ -105,8 +101,8 @@ def validate_plan(
     fe_model: Any,
     plan: Plan,
     *,
-    alpha: float = DEFAULT_ALPHA,
-    steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+    alpha: float = HHT_ALPHA,
+    steps_per_period: int = STEPS_PER_PERIOD,
     route: str = "condensed",
     progress: bool = False,
 ) -> Validation:

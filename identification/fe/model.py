@@ -25,6 +25,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.sparse import csr_matrix
 
+from sloshtray.defaults import MODEL_KINDS
 from sloshtray.errors import InputError
 from sloshtray.identification.fe.axisymmetric import MeridianForms, check_azimuthal_order
 from sloshtray.identification.fe.condensation import SurfaceCondensation
@@ -32,8 +33,6 @@ from sloshtray.identification.fe.volume import VolumeDiscretisation
 from sloshtray.identification.geometry.container import Container
 from sloshtray.identification.geometry.meshing import meridian_mesh, volume_mesh
 from sloshtray.identification.pendulum_model import DEFAULT_DENSITY, DEFAULT_GRAVITY
-
-MODEL_KINDS = ("axisymmetric", "3d")
 
 
 def default_model_kind(container: Container) -> str:

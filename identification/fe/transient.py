@@ -30,15 +30,12 @@ import numpy.typing as npt
 import scipy.sparse as sp
 from scipy.interpolate import CubicSpline
 
+from sloshtray.defaults import HHT_ALPHA, STEPS_PER_PERIOD
 from sloshtray.errors import InputError
 from sloshtray.identification.fe.hht_integrator import HHTIntegrator, time_step
 from sloshtray.identification.fe.model import FEModel
 from sloshtray.identification.fe.sloshing_modes import model_modes
 
-DEFAULT_ALPHA = -0.05  # slight numerical damping (ρ∞ = 0.905)
-# Of the 3rd mode: the tray's FE residual on the Martini glass converges to 0.4 % (halving the step
-# changes it by 0.36 %; 128 left it 6.7 % high, 256 1.7 %); 128 a period up to 4x its frequency.
-DEFAULT_STEPS_PER_PERIOD = 512
 DEFAULT_MODES_OF_INTEREST = 3
 RELEVANT_PARTICIPATION = 1e-4  # relative to the largest participation factor
 _SNAPSHOT_ANGLES = 48  # azimuthal resolution of axisymmetric snapshots
@@ -160,8 +157,8 @@ def simulate_fe_transient(
     end_time: float | None = None,
     points: npt.ArrayLike | None = None,
     snapshot_times: npt.ArrayLike = (),
-    alpha: float = DEFAULT_ALPHA,
-    steps_per_period: int = DEFAULT_STEPS_PER_PERIOD,
+    alpha: float = HHT_ALPHA,
+    steps_per_period: int = STEPS_PER_PERIOD,
     highest_mode: float | None = None,
     route: str = "condensed",
     progress: bool = False,

@@ -13,6 +13,7 @@ published together when it returns (:func:`sloshtray.files.published_together`).
 
 from __future__ import annotations
 
+import os
 import signal
 import sys
 from collections.abc import Sequence
@@ -90,6 +91,13 @@ def build_parser(only: str | None = None):  # -> argparse.ArgumentParser (import
     return parser
 
 
+def interrupted_outside_main(signum: int, frame: object) -> None:
+    """Ctrl-C before or after :func:`main` (installed by :mod:`.console`): nothing is open or
+    half-written then, so leave at once with one line."""
+    os.write(2, b"sloshtray: interrupted\n")
+    os._exit(INTERRUPTED)
+
+
 def _terminate(signum: int, frame: object) -> None:
     from sloshtray.errors import Terminated
 
@@ -116,7 +124,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         previous = signal.signal(signal.SIGTERM, _terminate)
     except ValueError:  # not the main thread (an embedding application): leave SIGTERM alone
         previous = None
+    # The console script's quiet exit (sloshtray.sim.cli.console) gives way to KeyboardInterrupt
+    # while a command runs, so that its temporary files are removed; it is back on return.
+    quiet = previous is not None and signal.getsignal(signal.SIGINT) is interrupted_outside_main
     try:
+        if quiet:
+            signal.signal(signal.SIGINT, signal.default_int_handler)
         return _run(argv, prefix)
     except KeyboardInterrupt:
         print(f"{prefix}: interrupted", file=sys.stderr)
@@ -124,6 +137,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     finally:
         if previous is not None:
             signal.signal(signal.SIGTERM, previous)
+        if quiet:
+            signal.signal(signal.SIGINT, interrupted_outside_main)
 
 
 def _run(argv: list[str], prefix: str) -> int:

@@ -13,30 +13,26 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from sloshtray import defaults
 from sloshtray.arguments import float_list, positive_float
 from sloshtray.control.plan_options import add_plan_arguments, plan_from_arguments
-from sloshtray.control.planner import Plan
-from sloshtray.control.slosh_measures import first_mode_period
 from sloshtray.control.task import task_options
-from sloshtray.control.task.spatial_plan import SpatialPlan, plan_task
 from sloshtray.defaults import RESIDUAL_PERIODS
 from sloshtray.errors import InputError
 from sloshtray.files import check_outputs, write_json
-from sloshtray.identification.geometry.container import Container
-from sloshtray.identification.model_source import container_of, load_model, require_axisymmetric
-from sloshtray.identification.pendulum_model import PendulumModel
-from sloshtray.sim.episode.glass_part import GlassOptions
-from sloshtray.sim.episode.run import EpisodeOptions, run_episode
-from sloshtray.sim.recording.write import write_episode_recording
-from sloshtray.sim.robot.description import RobotDescription
-from sloshtray.sim.robot.joint_export import build_export, check_export_path, write_export
 from sloshtray.sim.robot.robot_options import add_robot_arguments, robot_from_arguments
-from sloshtray.sim.robot.task_reach import check_task_reach
-from sloshtray.sim.robot.workspace import TaskPlacement
+
+if TYPE_CHECKING:  # the declarations stay light: MuJoCo, mink and rerun load when the command runs
+    import numpy as np
+
+    from sloshtray.control.planner import Plan
+    from sloshtray.control.task.spatial_plan import SpatialPlan
+    from sloshtray.identification.geometry.container import Container
+    from sloshtray.identification.pendulum_model import PendulumModel
+    from sloshtray.sim.robot.description import RobotDescription
+    from sloshtray.sim.robot.workspace import TaskPlacement
 
 NAME = "episode"
 HELP = "run the planned maneuver on a simulated robot arm (MuJoCo) and report the residual slosh"
@@ -70,7 +66,7 @@ def add_task_arguments(parser: argparse.ArgumentParser) -> None:
         "robot's task line; write --start=-0.2,0.3,0.25 when the first value is negative)",
     )
     parser.add_argument("--direction", type=float_list, default=None, help="x,y of the motion")
-    parser.add_argument("--wall-thickness", type=float, default=GlassOptions.wall_thickness)
+    parser.add_argument("--wall-thickness", type=float, default=defaults.WALL_THICKNESS)
     task_options.add_task_arguments(parser, with_start=False)
 
 
@@ -113,6 +109,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def check_export_outputs(args: argparse.Namespace, robot: RobotDescription) -> None:
     """--joints-out and --urscript are usable for this robot (before any work)."""
+    from sloshtray.sim.robot.joint_export import check_export_path
+
     if args.joints_out:
         check_export_path(args.joints_out, robot)
     if args.urscript:
@@ -127,6 +125,12 @@ def prepare_task(
     """The model, its glass, the task line on ``robot`` and the plan the arguments ask for; for a task
     in 3-D (--task, --goal, --path) no line (its poses are in ``robot``'s base frame) and its plan,
     after the check that ``robot`` reaches the whole path."""
+    from sloshtray.control.slosh_measures import first_mode_period
+    from sloshtray.control.task.spatial_plan import plan_task
+    from sloshtray.identification.model_source import container_of, load_model, require_axisymmetric
+    from sloshtray.sim.robot.task_reach import check_task_reach
+    from sloshtray.sim.robot.workspace import TaskPlacement
+
     task = task_options.task_from_arguments(args)
     model = load_model(args.model)
     if model.elevation is None:
@@ -180,6 +184,8 @@ def write_joint_files(
 ) -> None:
     """--joints-out and --urscript from the joint samples (t, q, qd): both are checked against the
     arm's limits before either is written."""
+    from sloshtray.sim.robot.joint_export import build_export, write_export
+
     export = build_export(robot, *samples, {"model": args.model, "plan": plan.to_record()})
     paths = [p for p in (args.joints_out, args.urscript) if p]
     limits: dict[str, float] = {}
@@ -195,6 +201,10 @@ def write_joint_files(
 
 def run(args: argparse.Namespace) -> int:
     """Plan, simulate, print the figures and write the requested files."""
+    from sloshtray.sim.episode.glass_part import GlassOptions
+    from sloshtray.sim.episode.run import EpisodeOptions, run_episode
+    from sloshtray.sim.recording.write import write_episode_recording
+
     check_outputs(
         {
             "--rrd": args.rrd,

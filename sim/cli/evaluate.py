@@ -10,16 +10,13 @@ from __future__ import annotations
 
 import argparse
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
-from sloshtray.control.trajectory import read_csv
-from sloshtray.control.trajectory_check import evaluate_trajectory, rechecked
 from sloshtray.errors import InputError
 from sloshtray.files import check_outputs, check_plot_path, save_figure, write_json
-from sloshtray.identification.model_source import load_model
-from sloshtray.identification.pendulum_model import PendulumModel
+
+if TYPE_CHECKING:  # the declarations stay light: numpy and the model load when the command runs
+    from sloshtray.identification.pendulum_model import PendulumModel
 
 NAME = "evaluate"
 HELP = "run an existing trajectory CSV (plan --out) on any model: residual and peak slosh"
@@ -46,6 +43,7 @@ def _plot(model: PendulumModel, trajectory: Any, path: str) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import numpy as np
 
     from sloshtray.control.plan_summary import wall_elevation
     from sloshtray.control.slosh_measures import amplitude as mode_amplitude
@@ -71,6 +69,12 @@ def _plot(model: PendulumModel, trajectory: Any, path: str) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Read, check, print, then write the requested files."""
+    import numpy as np
+
+    from sloshtray.control.trajectory import read_csv
+    from sloshtray.control.trajectory_check import evaluate_trajectory, rechecked
+    from sloshtray.identification.model_source import load_model
+
     check_outputs(
         {"--json": args.json, "--plot": args.plot},
         {"TRAJECTORY": args.trajectory, "MODEL": args.model},

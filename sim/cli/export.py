@@ -18,8 +18,6 @@ from sloshtray.sim.cli.episode import (
     prepare_task,
     write_joint_files,
 )
-from sloshtray.sim.episode.glass_part import GlassOptions
-from sloshtray.sim.episode.run import EpisodeSetup
 from sloshtray.sim.robot.robot_options import robot_from_arguments
 
 NAME = "export"
@@ -39,6 +37,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Plan, solve the IK on the robot, check the limits, write the file(s)."""
+    from sloshtray.sim.episode.glass_part import GlassOptions
+    from sloshtray.sim.episode.run import EpisodeSetup
+
     check_outputs({"FILE": args.joints_out, "--urscript": args.urscript}, {"MODEL": args.model})
     robot = robot_from_arguments(args)
     check_export_outputs(args, robot)

@@ -13,13 +13,15 @@ import sys
 import time
 import warnings
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from sloshtray.arguments import list_of, positive_float, positive_int
+from sloshtray.defaults import MODEL_KINDS
 from sloshtray.errors import InputError
 from sloshtray.files import check_outputs, check_plot_path
-from sloshtray.identification.fe.model import MODEL_KINDS
-from sloshtray.identification.fit.identify import IdentificationResult, identify
-from sloshtray.identification.model_json import write_model
+
+if TYPE_CHECKING:  # the declarations stay light: the FE stack is imported when the command runs
+    from sloshtray.identification.fit.identify import IdentificationResult
 
 NAME = "identify"
 HELP = "identify the equivalent pendulum model of a container from its FE model"
@@ -61,6 +63,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Identify, print, write."""
+    from sloshtray.identification.fit.identify import identify
+    from sloshtray.identification.model_json import write_model
+
     check_outputs(
         {"--out": args.out, "--plot": args.plot, "--plot (region study)": _study_plot(args)},
         {"CONTAINER": args.container},

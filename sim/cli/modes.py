@@ -8,15 +8,15 @@ from __future__ import annotations
 
 import argparse
 import sys
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from sloshtray.arguments import positive_float, positive_int
+from sloshtray.defaults import MODEL_KINDS
 from sloshtray.errors import InputError
 from sloshtray.files import check_outputs, write_json
-from sloshtray.identification.fe.model import MODEL_KINDS, default_model_kind
-from sloshtray.identification.fe.sloshing_modes import SloshingMode, compute_modes
-from sloshtray.identification.geometry.container import load_container
-from sloshtray.identification.geometry.meshing import default_mesh_size
+
+if TYPE_CHECKING:  # the declarations stay light: the FE stack is imported when the command runs
+    from sloshtray.identification.fe.sloshing_modes import SloshingMode
 
 NAME = "modes"
 HELP = "compute the lowest sloshing modes of a container's liquid (FE eigen analysis)"
@@ -70,6 +70,11 @@ def format_table(modes: list[SloshingMode]) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Compute, print, write."""
+    from sloshtray.identification.fe.model import default_model_kind
+    from sloshtray.identification.fe.sloshing_modes import compute_modes
+    from sloshtray.identification.geometry.container import load_container
+    from sloshtray.identification.geometry.meshing import default_mesh_size
+
     check_outputs({"--json": args.json}, {"CONTAINER": args.container})
     if args.count > MAX_COUNT:
         raise InputError(

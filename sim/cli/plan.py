@@ -15,19 +15,20 @@ import argparse
 import math
 from collections.abc import Sequence
 from dataclasses import asdict, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from sloshtray import defaults
-from sloshtray.control.maneuvers import METHODS
-from sloshtray.control.plan_limits import PlanCheck, fastest_plan
 from sloshtray.control.plan_options import add_plan_arguments, plan_options
-from sloshtray.control.planner import Plan, plan_maneuver
 from sloshtray.control.task.task_options import add_task_arguments, task_from_arguments
+from sloshtray.defaults import METHODS
 from sloshtray.errors import InputError
 from sloshtray.files import check_outputs, check_plot_path, write_json
-from sloshtray.identification.model_source import container_of, load_model, require_axisymmetric
-from sloshtray.identification.pendulum_model import PendulumModel
 from sloshtray.sim.robot.robot_options import add_robot_arguments
+
+if TYPE_CHECKING:  # the declarations stay light: the planner is imported when the command runs
+    from sloshtray.control.plan_limits import PlanCheck
+    from sloshtray.control.planner import Plan
+    from sloshtray.identification.pendulum_model import PendulumModel
 
 NAME = "plan"
 HELP = "plan a slosh-free rest-to-rest move (virtual tray, or a baseline) and check it"
@@ -82,6 +83,7 @@ def _task_options(args: argparse.Namespace) -> dict[str, Any]:
 
 def _robot_check(args: argparse.Namespace, model: PendulumModel) -> PlanCheck:
     """The robot's joint speed and torque limits with this glass (MuJoCo is loaded only here)."""
+    from sloshtray.identification.model_source import container_of, require_axisymmetric
     from sloshtray.sim.robot.feasibility import RobotFeasibility
     from sloshtray.sim.robot.robot_options import robot_from_arguments
 
@@ -134,6 +136,10 @@ def _print_table(plans: list[Plan]) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Plan (all methods with --compare), print, then write the requested files."""
+    from sloshtray.control.plan_limits import fastest_plan
+    from sloshtray.control.planner import plan_maneuver
+    from sloshtray.identification.model_source import load_model
+
     check_outputs(
         {"--out": args.out, "--json": args.json, "--plot": args.plot}, {"MODEL": args.model}
     )

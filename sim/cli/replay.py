@@ -15,20 +15,18 @@ import argparse
 import sys
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
-
-import numpy as np
+from typing import TYPE_CHECKING, Any
 
 from sloshtray.errors import InputError
 from sloshtray.files import atomic_output, check_outputs, check_plot_path, write_json
-from sloshtray.identification.analytic import cylinder_model
-from sloshtray.identification.pendulum_model import PendulumModel
-from sloshtray.sim.replay.drive import Replay, container_size, replay
-from sloshtray.sim.replay.measured_trace import MeasuredTrace, find_pairs, load_trace, stem_of
-from sloshtray.sim.replay.plot import plot_summary, plot_trace
-from sloshtray.sim.replay.stokes_damping import mikishev_dorozhkin_damping, stokes_damping
-from sloshtray.sim.replay.summary import markdown_table, summary_rows
-from sloshtray.sim.replay.trace_comparison import TraceComparison, compare
+
+if TYPE_CHECKING:  # the declarations stay light: numpy and the models load when the command runs
+    import numpy as np
+
+    from sloshtray.identification.pendulum_model import PendulumModel
+    from sloshtray.sim.replay.drive import Replay
+    from sloshtray.sim.replay.measured_trace import MeasuredTrace
+    from sloshtray.sim.replay.trace_comparison import TraceComparison
 
 NAME = "replay"
 HELP = (
@@ -83,6 +81,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def analytic_model(spec: str, n: int) -> PendulumModel:
     """The closed-form model of the upright cylinder that container ``spec`` is."""
+    import numpy as np
+
+    from sloshtray.identification.analytic import cylinder_model
     from sloshtray.identification.geometry.container import load_container
 
     container = load_container(spec)
@@ -112,6 +113,8 @@ def resolve_model(spec: str, n: int, source: str) -> tuple[PendulumModel, str]:
 
 def damping_ratios(setup: Setup, fitted: float | None) -> np.ndarray:
     """ζ_i for the pendulums from the ``--damping`` choice (``fitted``: mode 1 from the decay)."""
+    import numpy as np
+
     n = setup.model.n_pendulums
     if setup.damping == "stokes":
         if setup.stokes is None:
@@ -142,6 +145,8 @@ def damping_ratios(setup: Setup, fitted: float | None) -> np.ndarray:
 
 def run_trace(setup: Setup, trace: MeasuredTrace) -> tuple[Replay, TraceComparison, dict[str, Any]]:
     """Replay one trace with the chosen assumptions, compare, and redo it under the alternatives."""
+    from sloshtray.sim.replay.drive import container_size, replay
+    from sloshtray.sim.replay.trace_comparison import compare
 
     def once(
         model: PendulumModel, height: float, zeta: np.ndarray, exact_tilt: bool = True
@@ -181,6 +186,11 @@ def run_trace(setup: Setup, trace: MeasuredTrace) -> tuple[Replay, TraceComparis
 
 def model_record(setup: Setup) -> dict[str, Any]:
     """What the JSON says about the model and the assumptions."""
+    import numpy as np
+
+    from sloshtray.sim.replay.drive import container_size
+    from sloshtray.sim.replay.stokes_damping import mikishev_dorozhkin_damping
+
     radius, depth, cylinder = container_size(setup.model)
     return {
         "container": setup.model.container.get("name"),
@@ -206,6 +216,13 @@ def model_record(setup: Setup) -> dict[str, Any]:
 
 def run(args: argparse.Namespace) -> int:
     """Replay one trace or a folder; print the figures; write JSON, plots and table if asked."""
+    from sloshtray.identification.analytic import cylinder_model
+    from sloshtray.sim.replay.drive import container_size
+    from sloshtray.sim.replay.measured_trace import find_pairs, load_trace
+    from sloshtray.sim.replay.plot import plot_summary, plot_trace
+    from sloshtray.sim.replay.stokes_damping import stokes_damping
+    from sloshtray.sim.replay.summary import markdown_table, summary_rows
+
     if args.pendulums < 1:
         raise InputError(f"--pendulums must be at least 1, not {args.pendulums}.")
     source = Path(args.trajectory)
@@ -266,6 +283,8 @@ def run(args: argparse.Namespace) -> int:
 
 def _check_outputs(args: argparse.Namespace, pairs: list[tuple[Path, Path | None]]) -> None:
     """Every output of the command checked against the others and the inputs, before any work."""
+    from sloshtray.sim.replay.measured_trace import stem_of
+
     outputs: dict[str, str | Path | None] = {"--json": args.json, "--table": args.table}
     if args.plot and Path(args.trajectory).is_dir():
         folder = Path(args.plot)

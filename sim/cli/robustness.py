@@ -17,23 +17,10 @@ import re
 import sys
 from typing import Any
 
-import numpy as np
-from tqdm import tqdm
-
 from sloshtray import defaults
-from sloshtray.control.fill_error import refilled, refilled_model
-from sloshtray.control.maneuvers import METHODS
-from sloshtray.control.planner import plan_maneuver
-from sloshtray.control.sensitivity import (
-    insensitivity_band,
-    residual_curve,
-    with_frequency_error,
-)
+from sloshtray.defaults import METHODS
 from sloshtray.errors import InputError
 from sloshtray.files import atomic_output, check_outputs, check_plot_path, write_json
-from sloshtray.identification.geometry.container import load_container
-from sloshtray.identification.model_source import container_spec, load_model
-from sloshtray.sim.sweep.grid import parse_method_list, parse_number_list
 
 NAME = "robustness"
 HELP = "sensitivity curves: residual slosh against frequency and fill error, per method"
@@ -67,6 +54,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _finite_list(text: str, option: str) -> list[float]:
+    from sloshtray.sim.sweep.grid import parse_number_list
+
     values = parse_number_list(text, option)
     bad = [v for v in values if not math.isfinite(v)]
     if bad:
@@ -78,6 +67,12 @@ def _fill_models(args: argparse.Namespace, model: Any, fill_errors_mm: list[floa
     """The models re-identified at every fill error (all refused up front if one is impossible)."""
     if not fill_errors_mm:
         return []
+    from tqdm import tqdm
+
+    from sloshtray.control.fill_error import refilled, refilled_model
+    from sloshtray.identification.geometry.container import load_container
+    from sloshtray.identification.model_source import container_spec
+
     needed_for = "--fill-error needs to refill the container"
     container = load_container(container_spec(args.model, model.container, needed_for))
     for error in fill_errors_mm:
@@ -91,6 +86,17 @@ def _fill_models(args: argparse.Namespace, model: Any, fill_errors_mm: list[floa
 
 def _record(args: argparse.Namespace) -> dict[str, Any]:
     """Plan, perturb, check: the whole result as a JSON-ready dict."""
+    import numpy as np
+
+    from sloshtray.control.planner import plan_maneuver
+    from sloshtray.control.sensitivity import (
+        insensitivity_band,
+        residual_curve,
+        with_frequency_error,
+    )
+    from sloshtray.identification.model_source import load_model
+    from sloshtray.sim.sweep.grid import parse_method_list
+
     frequency_errors = _finite_list(args.frequency_error, "--frequency-error")
     fill_errors = [] if args.fill_error is None else _finite_list(args.fill_error, "--fill-error")
     methods = parse_method_list(args.method, METHODS)

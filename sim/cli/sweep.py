@@ -6,17 +6,10 @@ import argparse
 import os
 import sys
 
-from sloshtray.control.maneuvers import METHODS
+from sloshtray.defaults import METHODS
 from sloshtray.errors import InputError
 from sloshtray.files import check_outputs, check_plot_path
-from sloshtray.identification.model_json import model_to_dict
-from sloshtray.identification.model_source import load_model
 from sloshtray.sim.robot.robot_options import add_robot_arguments, robot_from_arguments
-from sloshtray.sim.sweep.grid import parse_method_list, parse_number_list, sweep_points
-from sloshtray.sim.sweep.plot import plot_sweep
-from sloshtray.sim.sweep.point import SweepOptions, open_sweep_store
-from sloshtray.sim.sweep.runner import run_sweep
-from sloshtray.sim.sweep.store import read_rows
 
 NAME = "sweep"
 HELP = "sweep tray mass and duration (and distance, pivot height, method) into a resumable CSV"
@@ -50,6 +43,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the sweep, write rows as they finish, then the optional plot."""
+    from sloshtray.identification.model_json import model_to_dict
+    from sloshtray.identification.model_source import load_model
+    from sloshtray.sim.sweep.grid import parse_method_list, parse_number_list, sweep_points
+    from sloshtray.sim.sweep.plot import plot_sweep
+    from sloshtray.sim.sweep.point import SweepOptions, open_sweep_store
+    from sloshtray.sim.sweep.runner import run_sweep
+    from sloshtray.sim.sweep.store import read_rows
+
     check_outputs({"--out": args.out, "--plot": args.plot}, {"MODEL": args.model})
     check_plot_path("--plot", args.plot)
     if args.workers < 1:

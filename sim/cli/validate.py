@@ -12,12 +12,8 @@ import sys
 
 from sloshtray import defaults
 from sloshtray.control.plan_options import add_plan_arguments, plan_from_arguments
-from sloshtray.control.validation.fe_check import validate_plan
-from sloshtray.control.validation.plot import plot_snapshots, plot_validation
+from sloshtray.defaults import HHT_ALPHA, MODEL_KINDS, STEPS_PER_PERIOD
 from sloshtray.files import check_outputs, check_plot_path, write_json
-from sloshtray.identification.fe.model import MODEL_KINDS, build_fe_model, default_model_kind
-from sloshtray.identification.fe.transient import DEFAULT_ALPHA, DEFAULT_STEPS_PER_PERIOD
-from sloshtray.identification.model_source import resolve
 
 NAME = "validate"
 HELP = "check the pendulum model against an FE transient of the planned maneuver (paper Figs. 9-10)"
@@ -43,11 +39,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="FE model kind (default: axisymmetric for an axisymmetric container, else 3d)",
     )
     parser.add_argument("--mesh-size", type=float, default=None, help="FE mesh size [m]")
-    parser.add_argument("--alpha", type=float, default=DEFAULT_ALPHA, help="HHT-α in [-1/3, 0]")
+    parser.add_argument("--alpha", type=float, default=HHT_ALPHA, help="HHT-α in [-1/3, 0]")
     parser.add_argument(
         "--steps-per-period",
         type=int,
-        default=DEFAULT_STEPS_PER_PERIOD,
+        default=STEPS_PER_PERIOD,
         help="time steps per period of the highest mode of interest",
     )
     parser.add_argument(
@@ -63,6 +59,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Plan, run both models, print the figures of merit and write the requested files."""
+    from sloshtray.control.validation.fe_check import validate_plan
+    from sloshtray.control.validation.plot import plot_snapshots, plot_validation
+    from sloshtray.identification.fe.model import build_fe_model, default_model_kind
+    from sloshtray.identification.model_source import resolve
+
     check_outputs(
         {"--json": args.json, "--plot": args.plot, "--snapshots": args.snapshots},
         {"MODEL": args.model},

@@ -30,6 +30,7 @@ import numpy as np
 import numpy.typing as npt
 from dm_control import mjcf
 
+from sloshtray.defaults import WALL_THICKNESS
 from sloshtray.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
 from sloshtray.sim.episode.glass_mesh import check_profile, glass_mesh
@@ -45,7 +46,7 @@ POINT_MASS_GYRATION = 1e-5
 class GlassOptions:
     """Glass, stem, foot and bracket dimensions [m], densities [kg/m³] and mounting."""
 
-    wall_thickness: float = 0.002
+    wall_thickness: float = WALL_THICKNESS
     glass_density: float = 2500.0  # soda-lime glass
     stem_length: float = 0.07
     stem_radius: float = 0.004

@@ -17,12 +17,9 @@ import numpy as np
 
 from sloshtray.control.planner import plan_maneuver
 from sloshtray.control.validation.fe_check import validate_plan
+from sloshtray.defaults import STEPS_PER_PERIOD
 from sloshtray.identification.fe.model import build_fe_model, default_model_kind
-from sloshtray.identification.fe.transient import (
-    DEFAULT_STEPS_PER_PERIOD,
-    highest_mode_of_interest,
-    simulate_fe_transient,
-)
+from sloshtray.identification.fe.transient import highest_mode_of_interest, simulate_fe_transient
 from sloshtray.identification.geometry.container import load_container
 from sloshtray.identification.model_source import load_model
 
@@ -73,7 +70,7 @@ def residual_convergence() -> None:
     fe_model = build_fe_model(container, default_model_kind(container))
     plan = plan_maneuver(model, method="tray")
     residual = {}
-    for steps in (128, DEFAULT_STEPS_PER_PERIOD, 2 * DEFAULT_STEPS_PER_PERIOD):
+    for steps in (128, STEPS_PER_PERIOD, 2 * STEPS_PER_PERIOD):
         start = time.perf_counter()
         metrics = validate_plan(model, fe_model, plan, steps_per_period=steps).metrics
         residual[steps] = metrics["residual_elevation_mm"]
@@ -81,7 +78,7 @@ def residual_convergence() -> None:
             f"{fe_model.kind} FE residual at {steps:5d} steps/period: {residual[steps]:.6f} mm "
             f"({time.perf_counter() - start:.2f} s)"
         )
-    default, finer = residual[DEFAULT_STEPS_PER_PERIOD], residual[2 * DEFAULT_STEPS_PER_PERIOD]
+    default, finer = residual[STEPS_PER_PERIOD], residual[2 * STEPS_PER_PERIOD]
     change = abs(default / finer - 1)
     print(
         f"halving the default step changes the residual by {100 * change:.2f} % "
