@@ -7,7 +7,7 @@ The whole chain from Python, with the command line's defaults::
     model = st.load_model("martini")             # FE model -> pendulum model (cached)
     plan = st.plan(model)                        # virtual tray, 0.45 m in 1.6 s
     result = st.run_episode(model, plan)         # UR3e in MuJoCo, mink IK
-    print(result.metrics.residual_elevation_mm)  # 0.006486 mm
+    print(result.metrics.residual_elevation_mm)  # 0.006521 mm
     st.write_recording("martini.rrd", model, result)
 
 Every result is a frozen dataclass; ``to_record()`` gives the JSON the command line writes. The names

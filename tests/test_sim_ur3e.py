@@ -116,16 +116,24 @@ def test_names_limits_and_keyframe(model: mujoco.MjModel) -> None:
 def test_servos_are_critically_damped_with_a_payload(model: mujoco.MjModel) -> None:
     """The tuning rule of the MJCF: kp = I w^2, kv = 2 I w with I the largest reflected inertia.
 
-    Checked on random joint vectors with 1 kg 0.12 m below the flange: every joint loop has a damping
-    ratio kv / (2 sqrt(kp M_ii)) of at least 1 (no overshoot) and a bandwidth sqrt(kp / M_ii) of at
-    least 2π·11 Hz.
+    Checked on random joint vectors with 1 kg 0.24 m beyond the flange (the generator's tuning load):
+    every joint loop has a damping ratio kv / (2 sqrt(kp M_ii)) of at least 1 (no overshoot) and a
+    bandwidth sqrt(kp / M_ii) of at least 2π·11 Hz.
     """
     spec = mujoco.MjSpec.from_file(str(UR3E.mjcf_path))
+    flange = spec.site(ATTACHMENT_SITE)
+    rotation = np.zeros(9)
+    mujoco.mju_quat2Mat(rotation, flange.quat)
     spec.body("wrist_3_link").add_body(
-        name="payload", pos=[0, 0, 0.12], mass=1.0, inertia=[1e-4] * 3
+        name="payload",
+        pos=flange.pos + rotation.reshape(3, 3) @ [0.0, 0.0, 0.24],
+        ipos=[0.0, 0.0, 0.0],  # MjSpec would otherwise put the centre of mass at pos again
+        mass=1.0,
+        inertia=[1e-4] * 3,
     )
     loaded = spec.compile()
     data = mujoco.MjData(loaded)
+    payload = loaded.body("payload").id
     kp, kv = servo_gains(loaded, np.arange(6))
     np.testing.assert_array_equal(kp, -loaded.actuator_biasprm[:, 1])
     inertia = np.zeros((6, 6))
@@ -133,6 +141,9 @@ def test_servos_are_critically_damped_with_a_payload(model: mujoco.MjModel) -> N
     for _ in range(500):
         data.qpos[:] = rng.uniform(-np.pi, np.pi, 6)
         mujoco.mj_forward(loaded, data)
+        flange_pose = forward_kinematics(data.qpos)
+        expected = flange_pose[:3, 3] + 0.24 * flange_pose[:3, 2]
+        np.testing.assert_allclose(data.xipos[payload], expected, atol=1e-12)
         mujoco.mj_fullM(loaded, data, inertia)
         reflected = np.diag(inertia)
         assert np.all(kv / (2 * np.sqrt(kp * reflected)) >= 0.99)

@@ -12,7 +12,10 @@ that the flange site equals the DH forward kinematics (:mod:`~sloshtray.sim.robo
 The world is the DH base frame. Servos: ``general`` position servos (force = kp (ctrl − q) − kv q̇),
 each joint a critically damped loop at :data:`SERVO_HZ` on its largest reflected inertia (the largest
 diagonal entry of the joint-space inertia matrix, armature included, over seeded random joint vectors,
-with 1 kg 0.12 m beyond the flange): kp = I ω², kv = 2 I ω. Links compensate their own weight through
+with 1 kg 0.24 m beyond the flange): kp = I ω², kv = 2 I ω. (The 0.24 m is the load the hand-built
+UR3e was tuned for; its file said 0.12 m, but the payload body it added through MjSpec took its centre
+of mass at its position again, 0.24 m out. Tuned for the farther load, each loop is critically damped
+there and overdamped for the glass, which hangs nearer.) Links compensate their own weight through
 the actuators (gravcomp, actuatorgravcomp), as the arms' controllers do; a payload is not compensated.
 Visual capsules outline the links (no collision geoms: the arm never touches anything here).
 """
@@ -30,10 +33,10 @@ from sloshtray.sim.robot.dh import DHTable, rotation_x
 from sloshtray.sim.robot.published_arms import ARMS, ArmFacts
 
 SERVO_HZ = 12.0
-_GAIN_SAMPLES = 4000
+_GAIN_SAMPLES = 20000
 _GAIN_SEED = 20261216
 _PAYLOAD_KG = 1.0
-_PAYLOAD_DISTANCE = 0.12  # [m] along the flange normal
+_PAYLOAD_DISTANCE = 0.24  # [m] along the flange normal
 
 
 def _numbers(values: np.ndarray | list[float], digits: int = 12) -> str:
@@ -188,7 +191,7 @@ def servo_gains_for(facts: ArmFacts) -> tuple[np.ndarray, np.ndarray]:
     mujoco.mju_quat2Mat(rotation, flange.quat)
     payload = flange.pos + rotation.reshape(3, 3) @ np.array([0.0, 0.0, _PAYLOAD_DISTANCE])
     spec.body(facts.links[-1]).add_body(
-        name="payload", pos=payload, mass=_PAYLOAD_KG, inertia=[1e-4] * 3
+        name="payload", pos=payload, ipos=[0.0, 0.0, 0.0], mass=_PAYLOAD_KG, inertia=[1e-4] * 3
     )
     model = spec.compile()
     data = mujoco.MjData(model)

@@ -1,11 +1,12 @@
-"""The published numbers of the generated arms (UR5e, UR10e, Franka Panda), each with its source.
+"""The published numbers of the bundled arms (UR3e, UR5e, UR10e, Franka Panda), each with its source.
 
 Sources
   [UR-DH]  Universal Robots article "DH Parameters for calculations of kinematics and dynamics"
            (standard DH table, link masses, centres of mass in DH frame i).
-  [ROS2]   UniversalRobots/Universal_Robots_ROS2_Description, config/ur5e|ur10e/joint_limits.yaml (speed
-           and torque limits, citing the e-Series user manuals and UR's "Max. joint torques" article)
-           and physical_parameters.yaml (base mass, link radii and lengths).
+  [ROS2]   UniversalRobots/Universal_Robots_ROS2_Description, config/ur3e|ur5e|ur10e/joint_limits.yaml
+           (speed and torque limits, citing the e-Series user manuals and UR's "Max. joint torques"
+           article) and physical_parameters.yaml (base mass, link radii and lengths; for the UR3e the
+           cylinder inertias of its links, as the revision summarised in UR3E.md gives them).
   [MEN]    google-deepmind/mujoco_menagerie (armature 0.1 of the UR5e and the Panda; Panda's ready pose).
   [FE]     Franka Emika, "Robot and interface specifications" (Franka Control Interface docs): modified
            DH table, flange offset, joint position, speed and torque limits.
@@ -14,9 +15,10 @@ Sources
            optimization", IEEE RA-L 4(4), 2019: link masses, centres of mass (frame i) and inertia
            tensors about the centre of mass (link 1's c_z = −0.04762 m as in [MEN]'s panda.xml).
 
-UR link inertias: UR publishes none for these arms (its article: "negligible for UR3e and UR5e"), so each
-link is a solid cylinder of its mass: upper arm and forearm along the link (x of DH frame i, length
-|a_i|), the others along z of DH frame i, of length twice their radius; radii from [ROS2].
+UR link inertias: UR publishes none for these arms (its article: "negligible for UR3e and UR5e"). The UR3e
+takes [ROS2]'s cylinder inertias; for the UR5e and UR10e each link is a solid cylinder of its mass: upper
+arm and forearm along the link (x of DH frame i, length |a_i|), the others along z of DH frame i, of
+length twice their radius; radii from [ROS2].
 """
 
 from __future__ import annotations
@@ -98,11 +100,14 @@ def _ur(
     torque: tuple[float, ...],
     task_start: tuple[float, float, float],
     sources: str,
+    inertias: tuple[tuple[float, ...], ...] | None = None,
+    base_mass: float = 4.0,  # [ROS2] ur5e/ur10e base_mass, flagged there as uncertain
 ) -> ArmFacts:
-    inertias = tuple(
-        _cylinder(m, r, abs(a[i]), 0) if i in (1, 2) else _cylinder(m, r, 2 * r, 2)
-        for i, (m, r) in enumerate(zip(masses, radii, strict=True))
-    )
+    if inertias is None:
+        inertias = tuple(
+            _cylinder(m, r, abs(a[i]), 0) if i in (1, 2) else _cylinder(m, r, 2 * r, 2)
+            for i, (m, r) in enumerate(zip(masses, radii, strict=True))
+        )
     return ArmFacts(
         name=name,
         label=label,
@@ -121,7 +126,7 @@ def _ur(
         masses=masses,
         coms=coms,
         inertias=inertias,
-        base_mass=4.0,  # [ROS2] base_mass, flagged there as uncertain
+        base_mass=base_mass,
         ranges=UR_RANGES,
         max_speed=tuple(math.radians(v) for v in speed_deg),
         speed_source="[ROS2] joint_limits.yaml (user manual)",
@@ -134,6 +139,45 @@ def _ur(
         sources=sources,
     )
 
+
+UR3E = _ur(
+    "ur3e",
+    "UR3e",
+    d=(0.15185, 0.0, 0.0, 0.13105, 0.08535, 0.0921),  # [UR-DH] = [ROS2] default_kinematics.yaml
+    a=(0.0, -0.24355, -0.2132, 0.0, 0.0, 0.0),  # [UR-DH]
+    masses=(1.98, 3.4445, 1.437, 0.871, 0.805, 0.261),  # [UR-DH] = [ROS2]
+    coms=(  # [UR-DH], DH frame i
+        (0.0, -0.02, 0.0),
+        (0.13, 0.0, 0.1157),
+        (0.05, 0.0, 0.0238),
+        (0.0, 0.0, 0.01),
+        (0.0, 0.0, 0.01),
+        (0.0, 0.0, -0.02),
+    ),
+    # Outline only: UR publishes no UR3e link radii.
+    radii=(0.045, 0.045, 0.038, 0.032, 0.032, 0.032),
+    speed_deg=(180, 180, 180, 360, 360, 360),  # [ROS2] ur3e joint_limits.yaml
+    # [ROS2] ur3e joint_limits.yaml; an older UR article gives 56/56/28/12/12/12: the smaller set is the
+    # safe one for torque checks.
+    torque=(54, 54, 28, 9, 9, 9),
+    # Sideways, 0.30 m in front of the base, 0.25 m above the table, inside the 500 mm reach.
+    task_start=(-0.225, 0.30, 0.25),
+    sources="UR3e. DH table, masses, centres of mass [UR-DH]; speed and torque limits [ROS2 "
+    "config/ur3e/joint_limits.yaml]; base mass 2.0 kg and the links' cylinder inertias [ROS2 "
+    "config/ur3e/physical_parameters.yaml]; armature [MEN].",
+    # [ROS2] cylinder inertias (ixx, iyy, izz) in the ROS link frames, turned into DH frame i (links 1, 4
+    # and 5 by Rx(alpha_i): y and z swap; the upper arm and forearm cylinders lie along x, as ROS's
+    # rpy (0, pi/2, 0) puts them).
+    inertias=(
+        (0.00809317, 0.005625, 0.00809317, 0.0, 0.0, 0.0),
+        (0.00961875, 0.0217285, 0.0217285, 0.0, 0.0, 0.0),
+        (0.00354375, 0.00654457, 0.00654457, 0.0, 0.0, 0.0),
+        (0.002085, 0.00225, 0.002085, 0.0, 0.0, 0.0),
+        (0.002085, 0.00225, 0.002085, 0.0, 0.0, 0.0),
+        (0.000136267, 0.000136267, 0.0001792, 0.0, 0.0, 0.0),
+    ),
+    base_mass=2.0,  # [ROS2] ur3e base_mass, flagged there as uncertain
+)
 
 UR5E = _ur(
     "ur5e",
@@ -248,4 +292,4 @@ PANDA = ArmFacts(
     "(home) [MEN].",
 )
 
-ARMS = (UR5E, UR10E, PANDA)
+ARMS = (UR3E, UR5E, UR10E, PANDA)

@@ -6,7 +6,7 @@
     Franka Emika Panda. Modified DH table, flange offset and limits [FE]; link masses, centres of mass and inertia tensors [GAZ] (RA-L 2019, link 1 c_z as in [MEN]); armature and ready pose (home) [MEN].
 
     Servos: kp = I w^2, kv = 2 I w, w = 2 pi 12 Hz, I = the joint's largest reflected
-    inertia over 4000 seeded random joint vectors with 1 kg 0.12 m beyond the flange.
+    inertia over 20000 seeded random joint vectors with 1 kg 0.24 m beyond the flange.
   -->
   <compiler angle="radian" autolimits="true"/>
   <option integrator="implicitfast" timestep="0.001"/>
@@ -66,12 +66,12 @@
     </body>
   </worldbody>
   <actuator>
-    <general name="actuator1" class="panda" joint="joint1" forcerange="-87 87" ctrlrange="-2.8973 2.8973" gainprm="2.557e+04" biasprm="0 -2.557e+04 -678.4"/>
-    <general name="actuator2" class="panda" joint="joint2" forcerange="-87 87" ctrlrange="-1.7628 1.7628" gainprm="2.57e+04" biasprm="0 -2.57e+04 -681.6"/>
-    <general name="actuator3" class="panda" joint="joint3" forcerange="-87 87" ctrlrange="-2.8973 2.8973" gainprm="1.205e+04" biasprm="0 -1.205e+04 -319.5"/>
-    <general name="actuator4" class="panda" joint="joint4" forcerange="-87 87" ctrlrange="-3.0718 -0.0698" gainprm="9066" biasprm="0 -9066 -240.5"/>
-    <general name="actuator5" class="panda" joint="joint5" forcerange="-12 12" ctrlrange="-2.8973 2.8973" gainprm="1966" biasprm="0 -1966 -52.14"/>
-    <general name="actuator6" class="panda" joint="joint6" forcerange="-12 12" ctrlrange="-0.0175 3.7525" gainprm="1975" biasprm="0 -1975 -52.38"/>
+    <general name="actuator1" class="panda" joint="joint1" forcerange="-87 87" ctrlrange="-2.8973 2.8973" gainprm="2.45e+04" biasprm="0 -2.45e+04 -650"/>
+    <general name="actuator2" class="panda" joint="joint2" forcerange="-87 87" ctrlrange="-1.7628 1.7628" gainprm="2.457e+04" biasprm="0 -2.457e+04 -651.8"/>
+    <general name="actuator3" class="panda" joint="joint3" forcerange="-87 87" ctrlrange="-2.8973 2.8973" gainprm="1.106e+04" biasprm="0 -1.106e+04 -293.3"/>
+    <general name="actuator4" class="panda" joint="joint4" forcerange="-87 87" ctrlrange="-3.0718 -0.0698" gainprm="8171" biasprm="0 -8171 -216.7"/>
+    <general name="actuator5" class="panda" joint="joint5" forcerange="-12 12" ctrlrange="-2.8973 2.8973" gainprm="1484" biasprm="0 -1484 -39.37"/>
+    <general name="actuator6" class="panda" joint="joint6" forcerange="-12 12" ctrlrange="-0.0175 3.7525" gainprm="1487" biasprm="0 -1487 -39.46"/>
     <general name="actuator7" class="panda" joint="joint7" forcerange="-12 12" ctrlrange="-2.8973 2.8973" gainprm="597" biasprm="0 -597 -15.84"/>
   </actuator>
   <keyframe>

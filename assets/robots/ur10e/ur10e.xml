@@ -6,7 +6,7 @@
     UR10e. DH table, masses and centres of mass of links 1-5 [UR-DH]; link 6: 0.615 kg [ROS2 ur10e physical_parameters.yaml], centre of mass (0, 0, -0.026) m of UR's UR10 row [UR-DH]; speed and torque limits [ROS2 config/ur10e/joint_limits.yaml]; base mass 4.0 kg and link radii [ROS2]; armature [MEN]; inertias: solid cylinders.
 
     Servos: kp = I w^2, kv = 2 I w, w = 2 pi 12 Hz, I = the joint's largest reflected
-    inertia over 4000 seeded random joint vectors with 1 kg 0.12 m beyond the flange.
+    inertia over 20000 seeded random joint vectors with 1 kg 0.24 m beyond the flange.
   -->
   <compiler angle="radian" autolimits="true"/>
   <option integrator="implicitfast" timestep="0.001"/>
@@ -61,11 +61,11 @@
     </body>
   </worldbody>
   <actuator>
-    <general name="shoulder_pan" class="ur10e" joint="shoulder_pan_joint" forcerange="-330 330" ctrlrange="-6.28318530718 6.28318530718" gainprm="8.559e+04" biasprm="0 -8.559e+04 -2270"/>
-    <general name="shoulder_lift" class="ur10e" joint="shoulder_lift_joint" forcerange="-330 330" ctrlrange="-6.28318530718 6.28318530718" gainprm="8.455e+04" biasprm="0 -8.455e+04 -2243"/>
-    <general name="elbow" class="ur10e" joint="elbow_joint" forcerange="-150 150" ctrlrange="-3.14159265359 3.14159265359" gainprm="2.066e+04" biasprm="0 -2.066e+04 -548.1"/>
-    <general name="wrist_1" class="ur10e" joint="wrist_1_joint" forcerange="-56 56" ctrlrange="-6.28318530718 6.28318530718" gainprm="2233" biasprm="0 -2233 -59.24"/>
-    <general name="wrist_2" class="ur10e" joint="wrist_2_joint" forcerange="-56 56" ctrlrange="-6.28318530718 6.28318530718" gainprm="1915" biasprm="0 -1915 -50.79"/>
+    <general name="shoulder_pan" class="ur10e" joint="shoulder_pan_joint" forcerange="-330 330" ctrlrange="-6.28318530718 6.28318530718" gainprm="8.561e+04" biasprm="0 -8.561e+04 -2271"/>
+    <general name="shoulder_lift" class="ur10e" joint="shoulder_lift_joint" forcerange="-330 330" ctrlrange="-6.28318530718 6.28318530718" gainprm="8.298e+04" biasprm="0 -8.298e+04 -2201"/>
+    <general name="elbow" class="ur10e" joint="elbow_joint" forcerange="-150 150" ctrlrange="-3.14159265359 3.14159265359" gainprm="1.955e+04" biasprm="0 -1.955e+04 -518.5"/>
+    <general name="wrist_1" class="ur10e" joint="wrist_1_joint" forcerange="-56 56" ctrlrange="-6.28318530718 6.28318530718" gainprm="1683" biasprm="0 -1683 -44.65"/>
+    <general name="wrist_2" class="ur10e" joint="wrist_2_joint" forcerange="-56 56" ctrlrange="-6.28318530718 6.28318530718" gainprm="1365" biasprm="0 -1365 -36.21"/>
     <general name="wrist_3" class="ur10e" joint="wrist_3_joint" forcerange="-56 56" ctrlrange="-6.28318530718 6.28318530718" gainprm="572.6" biasprm="0 -572.6 -15.19"/>
   </actuator>
   <keyframe>

@@ -6,7 +6,7 @@
     UR5e. DH table, masses, centres of mass [UR-DH]; speed and torque limits [ROS2 config/ur5e/joint_limits.yaml]; base mass 4.0 kg and link radii [ROS2]; armature [MEN]; inertias: solid cylinders (UR publishes none: 'negligible for UR3e and UR5e').
 
     Servos: kp = I w^2, kv = 2 I w, w = 2 pi 12 Hz, I = the joint's largest reflected
-    inertia over 4000 seeded random joint vectors with 1 kg 0.12 m beyond the flange.
+    inertia over 20000 seeded random joint vectors with 1 kg 0.24 m beyond the flange.
   -->
   <compiler angle="radian" autolimits="true"/>
   <option integrator="implicitfast" timestep="0.001"/>
@@ -61,11 +61,11 @@
     </body>
   </worldbody>
   <actuator>
-    <general name="shoulder_pan" class="ur5e" joint="shoulder_pan_joint" forcerange="-150 150" ctrlrange="-6.28318530718 6.28318530718" gainprm="3.293e+04" biasprm="0 -3.293e+04 -873.5"/>
-    <general name="shoulder_lift" class="ur5e" joint="shoulder_lift_joint" forcerange="-150 150" ctrlrange="-6.28318530718 6.28318530718" gainprm="3.255e+04" biasprm="0 -3.255e+04 -863.3"/>
-    <general name="elbow" class="ur5e" joint="elbow_joint" forcerange="-150 150" ctrlrange="-3.14159265359 3.14159265359" gainprm="9103" biasprm="0 -9103 -241.5"/>
-    <general name="wrist_1" class="ur5e" joint="wrist_1_joint" forcerange="-28 28" ctrlrange="-6.28318530718 6.28318530718" gainprm="1858" biasprm="0 -1858 -49.29"/>
-    <general name="wrist_2" class="ur5e" joint="wrist_2_joint" forcerange="-28 28" ctrlrange="-6.28318530718 6.28318530718" gainprm="1699" biasprm="0 -1699 -45.07"/>
+    <general name="shoulder_pan" class="ur5e" joint="shoulder_pan_joint" forcerange="-150 150" ctrlrange="-6.28318530718 6.28318530718" gainprm="3.235e+04" biasprm="0 -3.235e+04 -858.1"/>
+    <general name="shoulder_lift" class="ur5e" joint="shoulder_lift_joint" forcerange="-150 150" ctrlrange="-6.28318530718 6.28318530718" gainprm="3.147e+04" biasprm="0 -3.147e+04 -834.8"/>
+    <general name="elbow" class="ur5e" joint="elbow_joint" forcerange="-150 150" ctrlrange="-3.14159265359 3.14159265359" gainprm="8288" biasprm="0 -8288 -219.9"/>
+    <general name="wrist_1" class="ur5e" joint="wrist_1_joint" forcerange="-28 28" ctrlrange="-6.28318530718 6.28318530718" gainprm="1417" biasprm="0 -1417 -37.59"/>
+    <general name="wrist_2" class="ur5e" joint="wrist_2_joint" forcerange="-28 28" ctrlrange="-6.28318530718 6.28318530718" gainprm="1258" biasprm="0 -1258 -33.37"/>
     <general name="wrist_3" class="ur5e" joint="wrist_3_joint" forcerange="-28 28" ctrlrange="-6.28318530718 6.28318530718" gainprm="571.2" biasprm="0 -571.2 -15.15"/>
   </actuator>
   <keyframe>
