@@ -12,6 +12,11 @@ then checked at every sample against its target: position and orientation errors
 the joint and the time. The spline's error is O(h⁶ q⁽⁶⁾) for knot spacing h: 2e-9 m and 2e-8 rad
 at the default 16 samples (32 ms) on the Martini maneuver, against 1.4e-11 m and 1.8e-10 rad for
 the full-rate tracker. Joint speeds are the central differences of the joints, as there.
+
+A redundant arm's knot first converges with its posture task beside the tool task, then on the tool
+alone: its self-motion is then a smooth function of the target. With the tool task alone the
+self-motion would be the extrapolated guess's, a random walk the spline cannot follow (Panda, Martini
+move: 8e-5 m at 16 samples, not converging with finer knots; with the posture 2.2e-9 m, 2.3e-8 rad).
 """
 
 from __future__ import annotations
@@ -31,7 +36,7 @@ from sloshtray.sim.robot.ik_tracker import (
     check_tool_targets,
     joint_trajectory_from_samples,
     solve_start_configuration,
-    tool_task,
+    tool_tasks,
     track_tool_trajectory,
 )
 from sloshtray.sim.robot.ik_tracker import se3 as pose_se3
@@ -109,13 +114,15 @@ def _solve_knots(
     q = np.empty((positions.shape[0], ik_model.nq))
     q[0] = q_first
     configuration = mink.Configuration(ik_model, q_first)
-    task = tool_task(positions[0], rotations[0])
+    task, *posture = tool_tasks(ik_model, positions[0], rotations[0], q_first)
     site = ik_model.site(TOOL_SITE).id
     data = configuration.data
     for k in range(1, positions.shape[0]):
         guess = q[k - 1] if k < 3 else 3.0 * (q[k - 1] - q[k - 2]) + q[k - 3]
         configuration.update(guess)
         task.set_target(pose_se3(positions[k], rotations[k]))
+        if posture:
+            _settle_self_motion(configuration, [task, *posture])
         for _ in range(_KNOT_MAX_ITERATIONS):
             # ||R_a − R_b||_F = 2√2 sin(θ/2) ≈ √2 θ for the angle θ between the orientations.
             position_error = np.linalg.norm(data.site_xpos[site] - positions[k])
@@ -128,6 +135,17 @@ def _solve_knots(
             return None
         q[k] = configuration.q
     return q
+
+
+def _settle_self_motion(configuration: mink.Configuration, tasks: list[mink.Task]) -> None:
+    """Converge a redundant arm on the tool task with its posture task: the self-motion of each knot
+    then follows from its target alone (smooth along the move), not from the extrapolated guess,
+    whose self-motion the tool-only steps would keep and the extrapolation would amplify."""
+    for _ in range(_KNOT_MAX_ITERATIONS):
+        velocity = mink.solve_ik(configuration, tasks, 1.0, SOLVER, limits=[])
+        configuration.integrate_inplace(velocity, 1.0)
+        if np.linalg.norm(velocity) < _KNOT_TOLERANCE:
+            return
 
 
 def _spline_trajectory(
