@@ -42,15 +42,24 @@ def test_a_user_mjcf_gives_the_bundled_facts(tmp_path: Path) -> None:
         ((), "tool0", r"has no site 'tool0' for the flange .* --flange-site"),
         (
             (
-                ('<joint name="wrist_3_joint" class="size0"/>', ""),
+                (
+                    '<joint name="wrist_3_joint" range="-6.283185307179586 6.283185307179586" '
+                    'actuatorfrcrange="-9 9"/>',
+                    "",
+                ),
                 ('joint="wrist_3_joint"', 'joint="wrist_2_joint"'),
-                ('-1.5707963267948966 0"\n        ctrl', '-1.5707963267948966"\n        ctrl'),
+                ('-1.5707963267948966 0.0" ctrl', '-1.5707963267948966" ctrl'),
             ),
             None,
             r"drives 5 joint\(s\) .* needs at least 6",
         ),
         (
-            (('range="-3.141592653589793 3.141592653589793"/>', 'range="2 3"/>'),),
+            (
+                (
+                    'range="-3.141592653589793 3.141592653589793" actuatorfrcrange',
+                    'range="2 3" actuatorfrcrange',
+                ),
+            ),
             None,
             r"range \[2, 3\] rad of joint 'elbow_joint' excludes its home angle 1\.571",
         ),

@@ -45,6 +45,11 @@ def _numbers(values: np.ndarray | list[float], digits: int = 12) -> str:
     return " ".join(f"{float(v) if abs(v) > 1e-13 else 0.0:.{digits}g}" for v in flat)
 
 
+def _exact(values: np.ndarray | tuple[float, ...]) -> str:
+    """Space-separated numbers, each the shortest text that reads back to the same float."""
+    return " ".join(repr(float(v)) for v in np.asarray(values, dtype=float).ravel())
+
+
 def _quat(rotation: np.ndarray) -> np.ndarray:
     quat = np.zeros(4)
     mujoco.mju_mat2Quat(quat, np.ascontiguousarray(rotation[:3, :3]).ravel())
@@ -132,7 +137,7 @@ def arm_xml(facts: ArmFacts, kp: np.ndarray | None = None, kv: np.ndarray | None
         "  </default>",
         "  <custom>",
         f"    <!-- Joint speed limits [rad/s], base to flange: {facts.speed_source} -->",
-        f'    <numeric name="max_joint_speed" data="{_numbers(facts.max_speed)}"/>',
+        f'    <numeric name="max_joint_speed" data="{_exact(facts.max_speed)}"/>',
         "  </custom>",
         "  <worldbody>",
         f'    <body name="base" childclass="{facts.name}">',
@@ -150,7 +155,7 @@ def arm_xml(facts: ArmFacts, kp: np.ndarray | None = None, kv: np.ndarray | None
             'gravcomp="1">',
             f'{indent}  <inertial mass="{facts.masses[i]:.12g}" pos="{_numbers(com)}" '
             f'fullinertia="{_numbers(full)}"/>',
-            f'{indent}  <joint name="{facts.joints[i]}" range="{low:.12g} {high:.12g}" '
+            f'{indent}  <joint name="{facts.joints[i]}" range="{low!r} {high!r}" '
             f'actuatorfrcrange="-{facts.max_torque[i]:g} {facts.max_torque[i]:g}"/>',
             f"{indent}  {_capsule(placements[i + 1], facts.radii[i])}",
         ]
@@ -168,10 +173,9 @@ def arm_xml(facts: ArmFacts, kp: np.ndarray | None = None, kv: np.ndarray | None
         limit = facts.max_torque[i]
         lines.append(
             f'    <general name="{facts.actuators[i]}" class="{facts.name}" joint="{facts.joints[i]}" '
-            f'forcerange="-{limit:g} {limit:g}" ctrlrange="{facts.ranges[i][0]:.12g} '
-            f'{facts.ranges[i][1]:.12g}" gainprm="{kp[i]:.4g}" biasprm="0 -{kp[i]:.4g} -{kv[i]:.4g}"/>'
+            f'forcerange="-{limit:g} {limit:g}" ctrlrange="{_exact(facts.ranges[i])}" gainprm="{kp[i]:.4g}" biasprm="0 -{kp[i]:.4g} -{kv[i]:.4g}"/>'
         )
-    home = _numbers(facts.home)
+    home = _exact(facts.home)
     lines += [
         "  </actuator>",
         "  <keyframe>",

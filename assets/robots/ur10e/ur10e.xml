@@ -21,7 +21,7 @@
   </default>
   <custom>
     <!-- Joint speed limits [rad/s], base to flange: [ROS2] joint_limits.yaml (user manual) -->
-    <numeric name="max_joint_speed" data="2.09439510239 2.09439510239 3.14159265359 3.14159265359 3.14159265359 3.14159265359"/>
+    <numeric name="max_joint_speed" data="2.0943951023931953 2.0943951023931953 3.141592653589793 3.141592653589793 3.141592653589793 3.141592653589793"/>
   </custom>
   <worldbody>
     <body name="base" childclass="ur10e">
@@ -29,27 +29,27 @@
       <geom class="visual" type="cylinder" size="0.0975 0.02" pos="0 0 0.02"/>
       <body name="shoulder_link" pos="0 0 0" quat="1 0 0 0" gravcomp="1">
         <inertial mass="7.369" pos="0.021 -0.027 0.1807" fullinertia="0.02417953125 0.0207253125 0.02417953125 0 0 0"/>
-        <joint name="shoulder_pan_joint" range="-6.28318530718 6.28318530718" actuatorfrcrange="-330 330"/>
+        <joint name="shoulder_pan_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-330 330"/>
         <geom class="visual" fromto="0 0 0 0 0 0.1807" size="0.075"/>
         <body name="upper_arm_link" pos="0 0 0.1807" quat="0.707106781187 0.707106781187 0 0" gravcomp="1">
           <inertial mass="13.051" pos="-0.2327 0 0.158" fullinertia="0.0367059375 0.426633155066 0.426633155066 0 0 0"/>
-          <joint name="shoulder_lift_joint" range="-6.28318530718 6.28318530718" actuatorfrcrange="-330 330"/>
+          <joint name="shoulder_lift_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-330 330"/>
           <geom class="visual" fromto="0 0 0 -0.6127 0 0" size="0.075"/>
           <body name="forearm_link" pos="-0.6127 0 0" quat="1 0 0 0" gravcomp="1">
             <inertial mass="3.989" pos="-0.33155 0 0.068" fullinertia="0.0112190625 0.114199885131 0.114199885131 0 0 0"/>
-            <joint name="elbow_joint" range="-3.14159265359 3.14159265359" actuatorfrcrange="-150 150"/>
+            <joint name="elbow_joint" range="-3.141592653589793 3.141592653589793" actuatorfrcrange="-150 150"/>
             <geom class="visual" fromto="0 0 0 -0.57155 0 0" size="0.075"/>
             <body name="wrist_1_link" pos="-0.57155 0 0" quat="1 0 0 0" gravcomp="1">
               <inertial mass="2.1" pos="0 -0.018 0.18115" fullinertia="0.006890625 0.00590625 0.006890625 0 0 0"/>
-              <joint name="wrist_1_joint" range="-6.28318530718 6.28318530718" actuatorfrcrange="-56 56"/>
+              <joint name="wrist_1_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-56 56"/>
               <geom class="visual" fromto="0 0 0 0 0 0.17415" size="0.075"/>
               <body name="wrist_2_link" pos="0 0 0.17415" quat="0.707106781187 0.707106781187 0 0" gravcomp="1">
                 <inertial mass="1.98" pos="0 0.018 0.11285" fullinertia="0.006496875 0.00556875 0.006496875 0 0 0"/>
-                <joint name="wrist_2_joint" range="-6.28318530718 6.28318530718" actuatorfrcrange="-56 56"/>
+                <joint name="wrist_2_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-56 56"/>
                 <geom class="visual" fromto="0 0 0 0 0 0.11985" size="0.075"/>
                 <body name="wrist_3_link" pos="0 0 0.11985" quat="0.707106781187 -0.707106781187 0 0" gravcomp="1">
                   <inertial mass="0.615" pos="0 0 0.09055" fullinertia="0.00072646875 0.00072646875 0.0006226875 0 0 0"/>
-                  <joint name="wrist_3_joint" range="-6.28318530718 6.28318530718" actuatorfrcrange="-56 56"/>
+                  <joint name="wrist_3_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-56 56"/>
                   <geom class="visual" fromto="0 0 0 0 0 0.11655" size="0.045"/>
                   <site name="attachment_site" pos="0 0 0.11655" quat="1 0 0 0" size="0.005" rgba="1 0 0 1" group="1"/>
                 </body>
@@ -61,14 +61,14 @@
     </body>
   </worldbody>
   <actuator>
-    <general name="shoulder_pan" class="ur10e" joint="shoulder_pan_joint" forcerange="-330 330" ctrlrange="-6.28318530718 6.28318530718" gainprm="8.561e+04" biasprm="0 -8.561e+04 -2271"/>
-    <general name="shoulder_lift" class="ur10e" joint="shoulder_lift_joint" forcerange="-330 330" ctrlrange="-6.28318530718 6.28318530718" gainprm="8.298e+04" biasprm="0 -8.298e+04 -2201"/>
-    <general name="elbow" class="ur10e" joint="elbow_joint" forcerange="-150 150" ctrlrange="-3.14159265359 3.14159265359" gainprm="1.955e+04" biasprm="0 -1.955e+04 -518.5"/>
-    <general name="wrist_1" class="ur10e" joint="wrist_1_joint" forcerange="-56 56" ctrlrange="-6.28318530718 6.28318530718" gainprm="1683" biasprm="0 -1683 -44.65"/>
-    <general name="wrist_2" class="ur10e" joint="wrist_2_joint" forcerange="-56 56" ctrlrange="-6.28318530718 6.28318530718" gainprm="1365" biasprm="0 -1365 -36.21"/>
-    <general name="wrist_3" class="ur10e" joint="wrist_3_joint" forcerange="-56 56" ctrlrange="-6.28318530718 6.28318530718" gainprm="572.6" biasprm="0 -572.6 -15.19"/>
+    <general name="shoulder_pan" class="ur10e" joint="shoulder_pan_joint" forcerange="-330 330" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="8.561e+04" biasprm="0 -8.561e+04 -2271"/>
+    <general name="shoulder_lift" class="ur10e" joint="shoulder_lift_joint" forcerange="-330 330" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="8.298e+04" biasprm="0 -8.298e+04 -2201"/>
+    <general name="elbow" class="ur10e" joint="elbow_joint" forcerange="-150 150" ctrlrange="-3.141592653589793 3.141592653589793" gainprm="1.955e+04" biasprm="0 -1.955e+04 -518.5"/>
+    <general name="wrist_1" class="ur10e" joint="wrist_1_joint" forcerange="-56 56" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="1683" biasprm="0 -1683 -44.65"/>
+    <general name="wrist_2" class="ur10e" joint="wrist_2_joint" forcerange="-56 56" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="1365" biasprm="0 -1365 -36.21"/>
+    <general name="wrist_3" class="ur10e" joint="wrist_3_joint" forcerange="-56 56" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="572.6" biasprm="0 -572.6 -15.19"/>
   </actuator>
   <keyframe>
-    <key name="home" qpos="-1.57079632679 -1.57079632679 1.57079632679 -1.57079632679 -1.57079632679 0" ctrl="-1.57079632679 -1.57079632679 1.57079632679 -1.57079632679 -1.57079632679 0"/>
+    <key name="home" qpos="-1.5707963267948966 -1.5707963267948966 1.5707963267948966 -1.5707963267948966 -1.5707963267948966 0.0" ctrl="-1.5707963267948966 -1.5707963267948966 1.5707963267948966 -1.5707963267948966 -1.5707963267948966 0.0"/>
   </keyframe>
 </mujoco>

@@ -21,7 +21,7 @@
   </default>
   <custom>
     <!-- Joint speed limits [rad/s], base to flange: [ROS2] joint_limits.yaml (user manual) -->
-    <numeric name="max_joint_speed" data="3.14159265359 3.14159265359 3.14159265359 6.28318530718 6.28318530718 6.28318530718"/>
+    <numeric name="max_joint_speed" data="3.141592653589793 3.141592653589793 3.141592653589793 6.283185307179586 6.283185307179586 6.283185307179586"/>
   </custom>
   <worldbody>
     <body name="base" childclass="ur3e">
@@ -29,27 +29,27 @@
       <geom class="visual" type="cylinder" size="0.0585 0.02" pos="0 0 0.02"/>
       <body name="shoulder_link" pos="0 0 0" quat="1 0 0 0" gravcomp="1">
         <inertial mass="1.98" pos="0 0 0.13185" fullinertia="0.00809317 0.00809317 0.005625 0 0 0"/>
-        <joint name="shoulder_pan_joint" range="-6.28318530718 6.28318530718" actuatorfrcrange="-54 54"/>
+        <joint name="shoulder_pan_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-54 54"/>
         <geom class="visual" fromto="0 0 0 0 0 0.15185" size="0.045"/>
         <body name="upper_arm_link" pos="0 0 0.15185" quat="0.707106781187 0.707106781187 0 0" gravcomp="1">
           <inertial mass="3.4445" pos="-0.11355 0 0.1157" fullinertia="0.00961875 0.0217285 0.0217285 0 0 0"/>
-          <joint name="shoulder_lift_joint" range="-6.28318530718 6.28318530718" actuatorfrcrange="-54 54"/>
+          <joint name="shoulder_lift_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-54 54"/>
           <geom class="visual" fromto="0 0 0 -0.24355 0 0" size="0.045"/>
           <body name="forearm_link" pos="-0.24355 0 0" quat="1 0 0 0" gravcomp="1">
             <inertial mass="1.437" pos="-0.1632 0 0.0238" fullinertia="0.00354375 0.00654457 0.00654457 0 0 0"/>
-            <joint name="elbow_joint" range="-3.14159265359 3.14159265359" actuatorfrcrange="-28 28"/>
+            <joint name="elbow_joint" range="-3.141592653589793 3.141592653589793" actuatorfrcrange="-28 28"/>
             <geom class="visual" fromto="0 0 0 -0.2132 0 0" size="0.038"/>
             <body name="wrist_1_link" pos="-0.2132 0 0" quat="1 0 0 0" gravcomp="1">
               <inertial mass="0.871" pos="0 -0.01 0.13105" fullinertia="0.002085 0.002085 0.00225 0 0 0"/>
-              <joint name="wrist_1_joint" range="-6.28318530718 6.28318530718" actuatorfrcrange="-9 9"/>
+              <joint name="wrist_1_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-9 9"/>
               <geom class="visual" fromto="0 0 0 0 0 0.13105" size="0.032"/>
               <body name="wrist_2_link" pos="0 0 0.13105" quat="0.707106781187 0.707106781187 0 0" gravcomp="1">
                 <inertial mass="0.805" pos="0 0.01 0.08535" fullinertia="0.002085 0.002085 0.00225 0 0 0"/>
-                <joint name="wrist_2_joint" range="-6.28318530718 6.28318530718" actuatorfrcrange="-9 9"/>
+                <joint name="wrist_2_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-9 9"/>
                 <geom class="visual" fromto="0 0 0 0 0 0.08535" size="0.032"/>
                 <body name="wrist_3_link" pos="0 0 0.08535" quat="0.707106781187 -0.707106781187 0 0" gravcomp="1">
                   <inertial mass="0.261" pos="0 0 0.0721" fullinertia="0.000136267 0.000136267 0.0001792 0 0 0"/>
-                  <joint name="wrist_3_joint" range="-6.28318530718 6.28318530718" actuatorfrcrange="-9 9"/>
+                  <joint name="wrist_3_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-9 9"/>
                   <geom class="visual" fromto="0 0 0 0 0 0.0921" size="0.032"/>
                   <site name="attachment_site" pos="0 0 0.0921" quat="1 0 0 0" size="0.005" rgba="1 0 0 1" group="1"/>
                 </body>
@@ -61,14 +61,14 @@
     </body>
   </worldbody>
   <actuator>
-    <general name="shoulder_pan" class="ur3e" joint="shoulder_pan_joint" forcerange="-54 54" ctrlrange="-6.28318530718 6.28318530718" gainprm="9209" biasprm="0 -9209 -244.3"/>
-    <general name="shoulder_lift" class="ur3e" joint="shoulder_lift_joint" forcerange="-54 54" ctrlrange="-6.28318530718 6.28318530718" gainprm="8638" biasprm="0 -8638 -229.1"/>
-    <general name="elbow" class="ur3e" joint="elbow_joint" forcerange="-28 28" ctrlrange="-3.14159265359 3.14159265359" gainprm="3308" biasprm="0 -3308 -87.76"/>
-    <general name="wrist_1" class="ur3e" joint="wrist_1_joint" forcerange="-9 9" ctrlrange="-6.28318530718 6.28318530718" gainprm="1316" biasprm="0 -1316 -34.9"/>
-    <general name="wrist_2" class="ur3e" joint="wrist_2_joint" forcerange="-9 9" ctrlrange="-6.28318530718 6.28318530718" gainprm="1218" biasprm="0 -1218 -32.3"/>
-    <general name="wrist_3" class="ur3e" joint="wrist_3_joint" forcerange="-9 9" ctrlrange="-6.28318530718 6.28318530718" gainprm="570.1" biasprm="0 -570.1 -15.12"/>
+    <general name="shoulder_pan" class="ur3e" joint="shoulder_pan_joint" forcerange="-54 54" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="9209" biasprm="0 -9209 -244.3"/>
+    <general name="shoulder_lift" class="ur3e" joint="shoulder_lift_joint" forcerange="-54 54" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="8638" biasprm="0 -8638 -229.1"/>
+    <general name="elbow" class="ur3e" joint="elbow_joint" forcerange="-28 28" ctrlrange="-3.141592653589793 3.141592653589793" gainprm="3308" biasprm="0 -3308 -87.76"/>
+    <general name="wrist_1" class="ur3e" joint="wrist_1_joint" forcerange="-9 9" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="1316" biasprm="0 -1316 -34.9"/>
+    <general name="wrist_2" class="ur3e" joint="wrist_2_joint" forcerange="-9 9" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="1218" biasprm="0 -1218 -32.3"/>
+    <general name="wrist_3" class="ur3e" joint="wrist_3_joint" forcerange="-9 9" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="570.1" biasprm="0 -570.1 -15.12"/>
   </actuator>
   <keyframe>
-    <key name="home" qpos="-1.57079632679 -1.57079632679 1.57079632679 -1.57079632679 -1.57079632679 0" ctrl="-1.57079632679 -1.57079632679 1.57079632679 -1.57079632679 -1.57079632679 0"/>
+    <key name="home" qpos="-1.5707963267948966 -1.5707963267948966 1.5707963267948966 -1.5707963267948966 -1.5707963267948966 0.0" ctrl="-1.5707963267948966 -1.5707963267948966 1.5707963267948966 -1.5707963267948966 -1.5707963267948966 0.0"/>
   </keyframe>
 </mujoco>

@@ -21,7 +21,7 @@
   </default>
   <custom>
     <!-- Joint speed limits [rad/s], base to flange: [ROS2] joint_limits.yaml (user manual) -->
-    <numeric name="max_joint_speed" data="3.14159265359 3.14159265359 3.14159265359 3.14159265359 3.14159265359 3.14159265359"/>
+    <numeric name="max_joint_speed" data="3.141592653589793 3.141592653589793 3.141592653589793 3.141592653589793 3.141592653589793 3.141592653589793"/>
   </custom>
   <worldbody>
     <body name="base" childclass="ur5e">
@@ -29,27 +29,27 @@
       <geom class="visual" type="cylinder" size="0.078 0.02" pos="0 0 0.02"/>
       <body name="shoulder_link" pos="0 0 0" quat="1 0 0 0" gravcomp="1">
         <inertial mass="3.761" pos="0 -0.00193 0.13689" fullinertia="0.0078981 0.0067698 0.0078981 0 0 0"/>
-        <joint name="shoulder_pan_joint" range="-6.28318530718 6.28318530718" actuatorfrcrange="-150 150"/>
+        <joint name="shoulder_pan_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-150 150"/>
         <geom class="visual" fromto="0 0 0 0 0 0.1625" size="0.06"/>
         <body name="upper_arm_link" pos="0 0 0.1625" quat="0.707106781187 0.707106781187 0 0" gravcomp="1">
           <inertial mass="8.058" pos="-0.2125 0 0.11336" fullinertia="0.011748564 0.1271639695 0.1271639695 0 0 0"/>
-          <joint name="shoulder_lift_joint" range="-6.28318530718 6.28318530718" actuatorfrcrange="-150 150"/>
+          <joint name="shoulder_lift_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-150 150"/>
           <geom class="visual" fromto="0 0 0 -0.425 0 0" size="0.054"/>
           <body name="forearm_link" pos="-0.425 0 0" quat="1 0 0 0" gravcomp="1">
             <inertial mass="2.846" pos="-0.2422 0 0.0265" fullinertia="0.0022768 0.0376195758867 0.0376195758867 0 0 0"/>
-            <joint name="elbow_joint" range="-3.14159265359 3.14159265359" actuatorfrcrange="-150 150"/>
+            <joint name="elbow_joint" range="-3.141592653589793 3.141592653589793" actuatorfrcrange="-150 150"/>
             <geom class="visual" fromto="0 0 0 -0.3922 0 0" size="0.04"/>
             <body name="wrist_1_link" pos="-0.3922 0 0" quat="1 0 0 0" gravcomp="1">
               <inertial mass="1.37" pos="0 -0.01634 0.1315" fullinertia="0.0016183125 0.001387125 0.0016183125 0 0 0"/>
-              <joint name="wrist_1_joint" range="-6.28318530718 6.28318530718" actuatorfrcrange="-28 28"/>
+              <joint name="wrist_1_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-28 28"/>
               <geom class="visual" fromto="0 0 0 0 0 0.1333" size="0.045"/>
               <body name="wrist_2_link" pos="0 0 0.1333" quat="0.707106781187 0.707106781187 0 0" gravcomp="1">
                 <inertial mass="1.3" pos="0 0.01634 0.0979" fullinertia="0.001535625 0.00131625 0.001535625 0 0 0"/>
-                <joint name="wrist_2_joint" range="-6.28318530718 6.28318530718" actuatorfrcrange="-28 28"/>
+                <joint name="wrist_2_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-28 28"/>
                 <geom class="visual" fromto="0 0 0 0 0 0.0997" size="0.045"/>
                 <body name="wrist_3_link" pos="0 0 0.0997" quat="0.707106781187 -0.707106781187 0 0" gravcomp="1">
                   <inertial mass="0.365" pos="0 0 0.098441" fullinertia="0.00043115625 0.00043115625 0.0003695625 0 0 0"/>
-                  <joint name="wrist_3_joint" range="-6.28318530718 6.28318530718" actuatorfrcrange="-28 28"/>
+                  <joint name="wrist_3_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-28 28"/>
                   <geom class="visual" fromto="0 0 0 0 0 0.0996" size="0.045"/>
                   <site name="attachment_site" pos="0 0 0.0996" quat="1 0 0 0" size="0.005" rgba="1 0 0 1" group="1"/>
                 </body>
@@ -61,14 +61,14 @@
     </body>
   </worldbody>
   <actuator>
-    <general name="shoulder_pan" class="ur5e" joint="shoulder_pan_joint" forcerange="-150 150" ctrlrange="-6.28318530718 6.28318530718" gainprm="3.235e+04" biasprm="0 -3.235e+04 -858.1"/>
-    <general name="shoulder_lift" class="ur5e" joint="shoulder_lift_joint" forcerange="-150 150" ctrlrange="-6.28318530718 6.28318530718" gainprm="3.147e+04" biasprm="0 -3.147e+04 -834.8"/>
-    <general name="elbow" class="ur5e" joint="elbow_joint" forcerange="-150 150" ctrlrange="-3.14159265359 3.14159265359" gainprm="8288" biasprm="0 -8288 -219.9"/>
-    <general name="wrist_1" class="ur5e" joint="wrist_1_joint" forcerange="-28 28" ctrlrange="-6.28318530718 6.28318530718" gainprm="1417" biasprm="0 -1417 -37.59"/>
-    <general name="wrist_2" class="ur5e" joint="wrist_2_joint" forcerange="-28 28" ctrlrange="-6.28318530718 6.28318530718" gainprm="1258" biasprm="0 -1258 -33.37"/>
-    <general name="wrist_3" class="ur5e" joint="wrist_3_joint" forcerange="-28 28" ctrlrange="-6.28318530718 6.28318530718" gainprm="571.2" biasprm="0 -571.2 -15.15"/>
+    <general name="shoulder_pan" class="ur5e" joint="shoulder_pan_joint" forcerange="-150 150" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="3.235e+04" biasprm="0 -3.235e+04 -858.1"/>
+    <general name="shoulder_lift" class="ur5e" joint="shoulder_lift_joint" forcerange="-150 150" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="3.147e+04" biasprm="0 -3.147e+04 -834.8"/>
+    <general name="elbow" class="ur5e" joint="elbow_joint" forcerange="-150 150" ctrlrange="-3.141592653589793 3.141592653589793" gainprm="8288" biasprm="0 -8288 -219.9"/>
+    <general name="wrist_1" class="ur5e" joint="wrist_1_joint" forcerange="-28 28" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="1417" biasprm="0 -1417 -37.59"/>
+    <general name="wrist_2" class="ur5e" joint="wrist_2_joint" forcerange="-28 28" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="1258" biasprm="0 -1258 -33.37"/>
+    <general name="wrist_3" class="ur5e" joint="wrist_3_joint" forcerange="-28 28" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="571.2" biasprm="0 -571.2 -15.15"/>
   </actuator>
   <keyframe>
-    <key name="home" qpos="-1.57079632679 -1.57079632679 1.57079632679 -1.57079632679 -1.57079632679 0" ctrl="-1.57079632679 -1.57079632679 1.57079632679 -1.57079632679 -1.57079632679 0"/>
+    <key name="home" qpos="-1.5707963267948966 -1.5707963267948966 1.5707963267948966 -1.5707963267948966 -1.5707963267948966 0.0" ctrl="-1.5707963267948966 -1.5707963267948966 1.5707963267948966 -1.5707963267948966 -1.5707963267948966 0.0"/>
   </keyframe>
 </mujoco>
