@@ -38,7 +38,10 @@ def add_plan_arguments(
     )
     timing = parser.add_mutually_exclusive_group() if fastest_help else parser
     timing.add_argument(
-        "--duration", type=float, default=d.DURATION, help=f"move duration [s] ({d.DURATION:g})"
+        "--duration",
+        type=float,
+        default=None,
+        help=f"move duration [s] ({d.DURATION:g}; with --task: the task's own)",
     )
     if fastest_help:
         timing.add_argument("--fastest", action="store_true", help=fastest_help)
@@ -62,12 +65,17 @@ def add_plan_arguments(
     )
 
 
+def move_duration(args: argparse.Namespace) -> float:
+    """--duration as given, else the default (None tells a task to keep its own duration)."""
+    return defaults.DURATION if args.duration is None else args.duration
+
+
 def plan_options(args: argparse.Namespace) -> dict[str, Any]:
     """The plan options of ``args`` as keyword arguments of :func:`plan_maneuver`."""
     return {
         "method": args.method,
         "distance": args.distance,
-        "duration": args.duration,
+        "duration": move_duration(args),
         "tray_mass": args.tray_mass,
         "pivot_height": args.pivot_height,
         "control_modes": args.control_modes,

@@ -14,6 +14,7 @@ from sloshtray.control.task import jets
 from sloshtray.control.task.path import through_points
 from sloshtray.control.task.spatial_plan import plan_task
 from sloshtray.control.task.task import load_task, task_from_mapping
+from sloshtray.control.task.task_options import task_from_arguments
 from sloshtray.control.task.time_law import compose, time_law
 from sloshtray.control.task.vertical_check import linear_check_with_vertical
 from sloshtray.errors import InputError
@@ -247,3 +248,25 @@ def test_plan_command_with_a_task(tmp_path, capsys):
     assert not bad.exists()
     assert cli.main([*base, *far, "--robot", "ur10e"]) == 0  # 0.95 m: in the UR10e's reach
     assert bad.exists()
+
+
+def test_an_explicit_duration_overrides_the_task_files(tmp_path):
+    """``--duration`` given beats the task file's (plan and episode); not given, the file's holds."""
+    model_file = tmp_path / "cylinder.json"
+    write_model(cylinder_model(0.04, 0.05, 3), model_file)
+    base = ["plan", str(model_file), "--sample-rate", "300", "--no-robot-limits", "--task", "lift"]
+    for extra, expected in (([], 0.6), (["--duration", "0.8"], 0.8)):
+        record = tmp_path / f"lift{len(extra)}.json"
+        assert cli.main([*base, *extra, "--json", str(record)]) == 0
+        assert json.loads(record.read_text())["duration"] == pytest.approx(expected)
+    parser = cli.build_parser("episode")
+    args = parser.parse_args(["episode", "martini", "--task", "martini", "--duration", "1.5"])
+    assert task_from_arguments(args).duration == 1.5
+    assert (
+        task_from_arguments(parser.parse_args(["episode", "martini", "--task", "martini"])).duration
+        == 2.0
+    )
+    with pytest.raises(InputError, match="not both"):
+        task_from_arguments(
+            parser.parse_args(["episode", "martini", "--task", "lift", "--start=0,0.3,0.2"])
+        )

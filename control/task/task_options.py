@@ -2,16 +2,19 @@
 
 ``--task NAME|FILE`` reads a task file (see :mod:`.task`); ``--goal x,y,z`` (with ``--start``, and
 optionally ``--via``, ``--yaw``) or ``--path FILE`` build the same task from options, timed by
-``--duration`` (or ``--fastest``). ``--tolerance`` [m] overrides the task's deviation tolerance.
+``--duration`` (or ``--fastest``). ``--tolerance`` [m] overrides the task's deviation tolerance;
+``--duration`` and ``--fastest`` override a task file's timing (its duration otherwise).
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from sloshtray.control.plan_options import move_duration
 from sloshtray.errors import InputError
 
 if TYPE_CHECKING:  # light on purpose: the plan command's parser declares these options
@@ -59,9 +62,10 @@ def task_from_arguments(args: argparse.Namespace) -> Task | None:
         if getattr(args, name) is not None:
             fields[name] = getattr(args, name)
     if args.task is not None:
-        if fields.keys() - {"tolerance"}:
+        if fields.keys() - {"tolerance"} or getattr(args, "start", None) is not None:
             raise InputError(
-                "Give the task either as --task FILE or as options (--goal, --path, ...), not both."
+                "Give the task either as --task FILE or as options (--start, --goal, --path, ...), "
+                "not both."
             )
         task = load_task(args.task)
         if "tolerance" in fields:
@@ -70,9 +74,13 @@ def task_from_arguments(args: argparse.Namespace) -> Task | None:
                     f"--tolerance must be a positive length [m], not {args.tolerance!r}."
                 )
             task = replace(task, tolerance=float(args.tolerance))
-        return (
-            replace(task, duration=None, fastest=True) if getattr(args, "fastest", False) else task
-        )
+        if getattr(args, "fastest", False):
+            return replace(task, duration=None, fastest=True)
+        if args.duration is not None:
+            if not (math.isfinite(args.duration) and args.duration > 0):
+                raise InputError(f"--duration must be a positive time [s], not {args.duration!r}.")
+            return replace(task, duration=float(args.duration), fastest=False)
+        return task
     if not fields.keys() - {"tolerance"}:
         return None
     if args.start is not None:
@@ -80,5 +88,5 @@ def task_from_arguments(args: argparse.Namespace) -> Task | None:
     if getattr(args, "fastest", False):
         fields["fastest"] = True
     else:
-        fields["duration"] = args.duration
+        fields["duration"] = move_duration(args)
     return task_from_mapping(fields, "options", Path.cwd())

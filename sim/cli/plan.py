@@ -18,7 +18,7 @@ from dataclasses import asdict, replace
 from typing import TYPE_CHECKING, Any
 
 from sloshtray import defaults
-from sloshtray.control.plan_options import add_plan_arguments, plan_options
+from sloshtray.control.plan_options import add_plan_arguments, move_duration, plan_options
 from sloshtray.control.task.task_options import add_task_arguments, task_from_arguments
 from sloshtray.defaults import METHODS
 from sloshtray.errors import InputError
@@ -157,7 +157,7 @@ def run(args: argparse.Namespace) -> int:
     check = _robot_check(args, model) if args.fastest and not args.no_robot_limits else None
     plans, bounds = [], []
     for method in methods:
-        duration = args.duration
+        duration = move_duration(args)
         if args.fastest:
             duration, bound = fastest_plan(
                 model,

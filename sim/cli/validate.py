@@ -88,7 +88,7 @@ def run(args: argparse.Namespace) -> int:
         value = record[key]
         text = "n/a (the model has no elevation output)" if value is None else f"{value:.4g} {unit}"
         print(f"{label:<30} {text}")
-    title = f"{container.name}: {args.method}, {args.distance:g} m in {args.duration:g} s"
+    title = f"{container.name}: {args.method}, {args.distance:g} m in {plan.duration:g} s"
     if args.json:
         write_json(args.json, record)
     if args.plot:
