@@ -7,9 +7,12 @@ import numpy as np
 import pytest
 
 from sloshtray.control.planner import plan_maneuver
+from sloshtray.control.task.spatial_plan import plan_task
+from sloshtray.control.task.task import load_task
 from sloshtray.errors import InputError
 from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.model_json import model_to_dict, write_model
+from sloshtray.sim.cli import main
 from sloshtray.sim.sweep.grid import parse_number_list, sweep_points
 from sloshtray.sim.sweep.point import SweepOptions, open_sweep_store, sweep_columns
 from sloshtray.sim.sweep.runner import run_sweep
@@ -187,3 +190,23 @@ def test_a_plan_beyond_the_robot_is_recorded_infeasible_with_its_reason(model, t
     assert row["sim_feasible"] == "False"
     assert "speed limit" in row["error"] and "_joint" in row["error"]
     assert row["residual_rad_1"] != ""  # the plan's own figures are kept
+
+
+def test_a_task_sweep_plans_the_task_and_resumes_on_the_same_task(model, tmp_path, capsys):
+    """``sweep --task``: each row is the 3-D plan of the task at its point; a re-run computes only
+    the new points; another task on the same file, --distance or --fe is refused (exit 2)."""
+    model_file, task, out = tmp_path / "m.json", tmp_path / "t.toml", tmp_path / "s.csv"
+    write_model(model, model_file)
+    task.write_text("start = [0.3, -0.1, 0.2]\ngoal = [0.3, 0.1, 0.25]\nduration = 1.0\n")
+    base = ["sweep", str(model_file), "--task", str(task), "--tray-mass", "0.3", "--workers", "1"]
+    assert main([*base, "--duration", "1.0,1.2", "--out", str(out)]) == 0
+    assert main([*base, "--duration", "1.0,1.2,1.4", "--out", str(out)]) == 0
+    assert "3 points: 1 computed, 2 already" in capsys.readouterr().err
+    rows = {r["duration"]: r for r in read_rows(out)}
+    plan = plan_task(model, load_task(str(task)), duration=1.2).summary
+    assert float(rows["1.2"]["residual_rad_3"]) == plan["residual_rad"][2]
+    assert float(rows["1.2"]["max_deviation_mm"]) == plan["max_deviation_mm"]
+    assert float(rows["1.2"]["distance"]) == pytest.approx(np.hypot(0.2, 0.05), rel=1e-9)
+    task.write_text("start = [0.3, -0.1, 0.2]\ngoal = [0.3, 0.1, 0.3]\nduration = 1.0\n")
+    for extra in (["--out", str(out)], ["--distance", "0.3"], ["--fe"]):
+        assert main([*base, "--duration", "1.0", *extra]) == 2

@@ -178,10 +178,15 @@ def task_from_mapping(
     return Task(name, start, goal, yaw, via, through_points(points), duration, fastest, tolerance)
 
 
+def task_file(spec: str) -> Path:
+    """The file of a task: the preset ``assets/tasks/NAME.toml``, else the path ``spec``."""
+    preset = asset_path("tasks", f"{spec}.toml")
+    return preset if preset.is_file() else Path(spec)
+
+
 def load_task(spec: str) -> Task:
     """A task from a preset name (``assets/tasks/NAME.toml``) or a TOML file path."""
-    preset = asset_path("tasks", f"{spec}.toml")
-    path = preset if preset.is_file() else Path(spec)
+    path = task_file(spec)
     if not path.is_file():
         presets = sorted(p.stem for p in asset_path("tasks").glob("*.toml"))
         raise InputError(

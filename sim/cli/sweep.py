@@ -1,4 +1,9 @@
-"""`sloshtray sweep`: plan (and optionally simulate) a grid of tray masses and durations."""
+"""`sloshtray sweep`: plan (and optionally simulate) a grid of tray masses and durations.
+
+``--task FILE|PRESET`` sweeps a task in 3-D instead of the straight line: its path (the ``distance``
+column holds the path's length), the grid's durations, tray masses, pivot heights and methods (tray,
+tray-untuned, upright), plan only or with ``--sim``; rows as they finish, resumable on the same task.
+"""
 
 from __future__ import annotations
 
@@ -6,7 +11,7 @@ import argparse
 import os
 import sys
 
-from sloshtray.defaults import METHODS
+from sloshtray.defaults import DISTANCE, METHODS
 from sloshtray.errors import InputError
 from sloshtray.files import check_outputs, check_plot_path
 from sloshtray.sim.robot.robot_options import add_robot_arguments, robot_from_arguments
@@ -22,7 +27,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--tray-mass", required=True, metavar="LIST", help="tray masses m_T [kg]")
     parser.add_argument("--duration", required=True, metavar="LIST", help="move durations [s]")
-    parser.add_argument("--distance", default="0.45", metavar="LIST", help="distances [m]")
+    parser.add_argument(
+        "--distance", default=None, metavar="LIST", help="distances [m] (0.45; not with --task)"
+    )
+    parser.add_argument(
+        "--task",
+        metavar="FILE",
+        help="sweep a task in 3-D (preset or TOML file) instead of the line",
+    )
     parser.add_argument(
         "--pivot-height", default="0.234", metavar="LIST", help="pivot heights L_P [m]"
     )
@@ -41,6 +53,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--progress", action="store_true", help="progress bar even when piped")
 
 
+def _task_sweep(args: argparse.Namespace) -> tuple[str, list[float]]:
+    """The task's file (absolute: workers load it) and its path length as the distance column."""
+    if args.distance is not None:
+        raise InputError("--distance is for the straight line; the task --task gives its path.")
+    if args.fe:
+        raise InputError("--fe checks the straight line only; it cannot be swept with --task.")
+    from sloshtray.control.task.task import load_task, task_file
+
+    task = load_task(args.task)
+    return str(task_file(args.task).resolve()), [round(task.path.length, 12)]
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the sweep, write rows as they finish, then the optional plot."""
     from sloshtray.identification.model_json import model_to_dict
@@ -55,12 +79,21 @@ def run(args: argparse.Namespace) -> int:
     check_plot_path("--plot", args.plot)
     if args.workers < 1:
         raise InputError(f"The option --workers must be at least 1, not {args.workers}.")
+    task_path, methods = None, METHODS
+    distances = (
+        [DISTANCE] if args.distance is None else parse_number_list(args.distance, "--distance")
+    )
+    if args.task is not None:
+        from sloshtray.control.task.spatial_plan import SPATIAL_METHODS
+
+        task_path, distances = _task_sweep(args)
+        methods = SPATIAL_METHODS
     points = sweep_points(
         parse_number_list(args.tray_mass, "--tray-mass"),
         parse_number_list(args.duration, "--duration"),
-        parse_number_list(args.distance, "--distance"),
+        distances,
         parse_number_list(args.pivot_height, "--pivot-height"),
-        parse_method_list(args.method, METHODS),
+        parse_method_list(args.method, methods),
     )
     model = load_model(args.model, n_pendulums=args.pendulums)
     robot = robot_from_arguments(args)  # checked before any work
@@ -70,6 +103,7 @@ def run(args: argparse.Namespace) -> int:
         control_modes=args.control_modes,
         robot=robot.spec,
         flange_site=args.flange_site,
+        task=task_path,
     )
     record = model_to_dict(model)
     with open_sweep_store(args.out, record, options) as store:

@@ -1,5 +1,8 @@
 """One point of a sweep: plan the maneuver, optionally run it in MuJoCo and in the FE model.
 
+With ``SweepOptions.task`` (a task file) the point plans that task in 3-D (its path; the point's
+duration, tray mass, pivot height and method) and its episode runs the task on the robot.
+
 `evaluate_point` is a plain top-level function of picklable arguments, so local processes and dask
 workers run the same code and give the same numbers. A point that fails (no tray length, a plan beyond
 the robot's limits) becomes a row with its reason in the ``error`` column; the sweep goes on.
@@ -12,9 +15,12 @@ import hashlib
 import json
 import os
 from dataclasses import asdict, dataclass
+from pathlib import Path
 from typing import Any
 
 from sloshtray.control.planner import Plan, plan_maneuver
+from sloshtray.control.task.spatial_plan import SpatialPlan, plan_task
+from sloshtray.control.task.task import load_task
 from sloshtray.control.validation.fe_check import validate_plan
 from sloshtray.defaults import CONTROL_MODES, PHYSICS_RATE, SAMPLE_RATE
 from sloshtray.errors import SloshtrayError
@@ -64,11 +70,14 @@ class SweepOptions:
     physics_rate: float = PHYSICS_RATE  # [Hz] MuJoCo step rate with --sim
     robot: str = DEFAULT_ROBOT  # the arm of --sim: bundled name or MJCF path
     flange_site: str | None = None  # its flange site (a user MJCF)
+    task: str | None = None  # a task file (absolute path): planned in 3-D instead of the line
 
 
 def sweep_columns(n_pendulums: int, options: SweepOptions) -> list[str]:
     """The CSV header: inputs, plan outputs (per-mode residual/peak), then sim_*, fe_*, error."""
     columns = [*INPUT_COLUMNS, *PLAN_COLUMNS]
+    if options.task is not None:
+        columns.append("max_deviation_mm")
     columns += [f"residual_rad_{i + 1}" for i in range(n_pendulums)]
     columns += [f"peak_rad_{i + 1}" for i in range(n_pendulums)]
     if options.sim:
@@ -92,6 +101,9 @@ def open_sweep_store(
     fixed = {"model": model_hash(model_record), "control_modes": options.control_modes}
     if options.sim:
         fixed["robot"] = options.robot
+    if options.task is not None:  # the task's name and content: a resume never mixes two tasks
+        text = Path(options.task).read_bytes()
+        fixed["task"] = f"{Path(options.task).stem}-{hashlib.sha256(text).hexdigest()[:12]}"
     return SweepStore(path, columns, fixed)
 
 
@@ -106,18 +118,11 @@ def evaluate_point(
     row: dict[str, Any] = asdict(point)
     try:
         model = model_from_dict(model_record)
-        plan = plan_maneuver(
-            model,
-            method=point.method,
-            distance=point.distance,
-            duration=point.duration,
-            tray_mass=point.tray_mass,
-            pivot_height=point.pivot_height,
-            control_modes=options.control_modes,
-            sample_rate=options.sample_rate,
-        )
+        plan = _planned(model, point, options)
         summary = plan.to_record()
         row.update({c: summary.get(c) for c in PLAN_COLUMNS if c != "tray_length"})
+        if options.task is not None:
+            row["max_deviation_mm"] = summary["max_deviation_mm"]
         row["tray_length"] = plan.tray_length
         row.update(_per_mode("residual_rad", summary["residual_rad"]))
         row.update(_per_mode("peak_rad", summary["peak_rad"]))
@@ -129,6 +134,21 @@ def evaluate_point(
     except SloshtrayError as exc:  # includes InputError: the point's own reason, the sweep goes on
         row["error"] = str(exc)
     return row
+
+
+def _planned(model: PendulumModel, point: SweepPoint, options: SweepOptions) -> Plan | SpatialPlan:
+    """The point's plan: the straight line of its distance, or the task of ``options.task``."""
+    shape = {
+        "method": point.method,
+        "duration": point.duration,
+        "tray_mass": point.tray_mass,
+        "pivot_height": point.pivot_height,
+        "control_modes": options.control_modes,
+        "sample_rate": options.sample_rate,
+    }
+    if options.task is not None:
+        return plan_task(model, load_task(options.task), **shape)
+    return plan_maneuver(model, distance=point.distance, **shape)
 
 
 @functools.lru_cache(maxsize=4)
@@ -143,9 +163,10 @@ def _fe_model(spec: str) -> Any:
 
 
 def _simulated(
-    model: PendulumModel, plan: Plan, point: SweepPoint, options: SweepOptions
+    model: PendulumModel, plan: Plan | SpatialPlan, point: SweepPoint, options: SweepOptions
 ) -> dict[str, Any]:
-    """The MuJoCo episode of the point's plan on the default task line (`sloshtray episode`)."""
+    """The MuJoCo episode of the point's plan on the default task line, or of its task (`sloshtray
+    episode`)."""
     result = run_episode(
         model,
         plan,
