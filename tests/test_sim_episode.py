@@ -64,6 +64,7 @@ def upright(upright_run):
 
 def test_tray_leaves_residual_below_half_a_millimetre_and_a_tenth_of_upright(tray, upright):
     assert tray["residual_elevation_mm"] < 0.5
+    assert tray["residual_elevation_mm"] < 0.05  # every bundled arm's bound (test_sim_arms.py)
     assert tray["residual_elevation_mm"] < 0.1 * upright["residual_elevation_mm"]
 
 

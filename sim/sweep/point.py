@@ -148,7 +148,10 @@ def _planned(model: PendulumModel, point: SweepPoint, options: SweepOptions) -> 
     }
     if options.task is not None:
         return plan_task(model, load_task(options.task), **shape)
-    return plan_maneuver(model, distance=point.distance, **shape)
+    # Along the robot's default task line, as `sloshtray episode --robot` plans it.
+    robot = load_robot(options.robot, options.flange_site) if options.sim else None
+    direction = (1.0, 0.0) if robot is None else robot.task_direction[:2]
+    return plan_maneuver(model, distance=point.distance, direction=direction, **shape)
 
 
 @functools.lru_cache(maxsize=4)
