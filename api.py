@@ -72,7 +72,7 @@ def modes(
 
     ``model`` "axisymmetric" or "3d", default the container's own (axisymmetric where it can be).
     """
-    from sloshtray.identification.fe.model import default_model_kind
+    from sloshtray.identification.fe.model_kind import default_model_kind
     from sloshtray.identification.fe.sloshing_modes import compute_modes
     from sloshtray.identification.geometry.container import Container, load_container
 
@@ -154,7 +154,8 @@ def validate(
     "axisymmetric" or "3d", default the container's own.
     """
     from sloshtray.control.validation.fe_check import validate_plan
-    from sloshtray.identification.fe.model import build_fe_model, default_model_kind
+    from sloshtray.identification.fe.model import build_fe_model
+    from sloshtray.identification.fe.model_kind import default_model_kind
 
     resolved, container = _model_and_container(model, "validate needs to build the FE model")
     if plan is None:

@@ -22,7 +22,7 @@ import functools
 import numpy as np
 import numpy.typing as npt
 from scipy.linalg import expm
-from scipy.signal import lfilter
+from scipy.linalg.lapack import dtbtrs
 
 from sloshtray.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
@@ -56,28 +56,39 @@ def _hold_step(omega: float, zeta: float, h: float, hermite: bool) -> tuple[np.n
     return phi, [value, rate]
 
 
+def _delayed(v: np.ndarray, lag: int) -> np.ndarray:
+    """v_{k−lag} (zero before the start)."""
+    out = np.zeros_like(v)
+    out[lag:] = v[: v.size - lag]
+    return out
+
+
 def _uniform_response(
     inputs: list[np.ndarray], x0: np.ndarray, omega: float, zeta: float, h: float
 ) -> np.ndarray:
-    """States (T, 2) of one pendulum on a uniform grid, as IIR filters (exact recurrences)."""
+    """States (T, 2) of one pendulum on a uniform grid, by its exact second-order recurrences."""
     phi, gammas = _hold_step(omega, zeta, h, hermite=len(inputs) == 2)
     # With ξ_k = x_k − Σ Γ_b v_k: ξ_{k+1} = Φ ξ_k + Σ (Φ Γ_b + Γ_a) v_k, x_k = ξ_k + Σ Γ_b v_k.
     trace, det = np.trace(phi), np.linalg.det(phi)
-    denominator = np.array([1.0, -trace, det])
     adjugate = np.array([[phi[1, 1], -phi[0, 1]], [-phi[1, 0], phi[0, 0]]])
     states = sum(np.outer(v, g_b) for v, (_, g_b) in zip(inputs, gammas, strict=True))
     xi0 = x0 - states[0]
-    impulse = np.zeros(inputs[0].size)
-    impulse[0] = 1.0
-    for row in range(2):
-        c = np.eye(2)[row]
-        # c (zI − Φ)^{-1} g = (z c g − c adj(Φ) g) / (z² − tr Φ z + det Φ), causal in 1/z.
-        for v, (g_a, g_b) in zip(inputs, gammas, strict=True):
-            g_in = phi @ g_b + g_a
-            states[:, row] += lfilter([0.0, c @ g_in, -(c @ adjugate @ g_in)], denominator, v)
-        y0, y1 = c @ xi0, c @ phi @ xi0  # the free response from ξ_0 obeys the same recurrence
-        states[:, row] += lfilter([y0, y1 - trace * y0], denominator, impulse)
-    return states
+    # Each row y of ξ obeys y_k − tr Φ y_{k−1} + det Φ y_{k−2} = d_k (Cayley-Hamilton): the forced
+    # part d_k = c g_in v_{k−1} − c adj(Φ) g_in v_{k−2} from c (zI − Φ)^{-1} g_in, the free part
+    # from y_0 = c ξ_0, y_1 = c Φ ξ_0. A banded lower-triangular solve is that recursion.
+    size = inputs[0].size
+    forcing = np.zeros((size, 2))
+    for v, (g_a, g_b) in zip(inputs, gammas, strict=True):
+        g_in = phi @ g_b + g_a
+        forcing += np.outer(_delayed(v, 1), g_in) - np.outer(_delayed(v, 2), adjugate @ g_in)
+    forcing[0] += xi0
+    forcing[1] += phi @ xi0 - trace * xi0
+    band = np.empty((3, size))
+    band[0], band[1], band[2] = 1.0, -trace, det
+    solved, info = dtbtrs(band, forcing, uplo="L")
+    if info != 0:  # a unit diagonal cannot be singular
+        raise RuntimeError(f"LAPACK dtbtrs failed (info {info})")
+    return states + solved
 
 
 def _stepwise_response(

@@ -10,7 +10,13 @@ from math import comb, factorial
 
 import numpy as np
 import numpy.typing as npt
-from scipy.special import betainc
+
+
+def _regularised_beta(tau: np.ndarray, r: int) -> np.ndarray:
+    """I_τ(r+1, r+1) = Σ_{j=r+1}^{2r+1} C(2r+1, j) τ^j (1 − τ)^{2r+1−j} (integer parameters: the
+    binomial tail), a sum of positive terms, so no digits cancel."""
+    n = 2 * r + 1
+    return sum(comb(n, j) * tau**j * (1 - tau) ** (n - j) for j in range(r + 1, n + 1))
 
 
 def _bump_derivative(tau: np.ndarray, r: int, m: int) -> np.ndarray:
@@ -39,7 +45,7 @@ def transition(t: npt.ArrayLike, duration: float, zero_derivatives: int, orders:
     interior = (tau > 0) & (tau < 1)
     closed = (tau >= 0) & (tau <= 1)
     out = np.zeros((orders, t.size))
-    out[0, interior] = betainc(r + 1, r + 1, tau[interior])
+    out[0, interior] = _regularised_beta(tau[interior], r)
     out[0, tau >= 1] = 1.0
     scale = factorial(2 * r + 1) / factorial(r) ** 2
     for k in range(1, orders):

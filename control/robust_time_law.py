@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import numpy as np
 import numpy.typing as npt
-from scipy.special import gammaln, jv
 
 from sloshtray.control.rest_to_rest import transition
 from sloshtray.errors import InputError
@@ -35,6 +34,8 @@ def rate_spectrum(
 
     ``scaled_frequency`` Ω = ω T [rad]; F_a(0) = 1 (the rate integrates to one).
     """
+    from scipy.special import gammaln, jv  # only the tray-robust method needs Bessel functions
+
     omega = np.asarray(scaled_frequency, dtype=float)
     nu = order - 0.5
     z = np.maximum(omega / 2, 1e-300)

@@ -11,7 +11,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 from sloshtray.control.tray_system import (
     TraySystem,
@@ -23,6 +22,7 @@ from sloshtray.control.tray_system import (
 )
 from sloshtray.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
+from sloshtray.roots import bracketed_root
 
 _GRID_POINTS = 32  # sign-change scan of wᵀb over [0, L_max]
 _ROOT_TOLERANCE = 1e-9  # |wᵀb| at a root, relative to the scan's largest |wᵀb|; larger = a jump
@@ -105,22 +105,20 @@ def tune_tray_length(
     )
     mass, stiffness = liquid_matrices(model, pivot_height, control_modes)
 
-    def value(length: float) -> float:
-        A, b, _, _ = state_space(
-            mass, stiffness, tray_mass, np.asarray(pivot_height + length), model.g
-        )
-        return float(_signed(A, b))
+    def signed(lengths: np.ndarray) -> np.ndarray:
+        A, b, _, _ = state_space(mass, stiffness, tray_mass, pivot_height + lengths, model.g)
+        return _signed(A, b)
 
-    A, b, _, _ = state_space(mass, stiffness, tray_mass, pivot_height + grid, model.g)
-    values = _signed(A, b)
+    values = signed(grid)
     scale = np.abs(values).max()
     roots = []
     for k in np.flatnonzero(np.sign(values[1:]) * np.sign(values[:-1]) <= 0):
         if values[k] == 0.0:
             roots.append(float(grid[k]))
             continue
-        root = brentq(value, grid[k], grid[k + 1], xtol=1e-15, rtol=4 * np.finfo(float).eps)
-        if abs(value(root)) <= _ROOT_TOLERANCE * scale:  # a jump of the mode selection is no root
+        ends = (float(values[k]), float(values[k + 1]))
+        root = bracketed_root(signed, float(grid[k]), float(grid[k + 1]), ends)  # to 1e-15 m
+        if abs(signed(np.asarray(root))) <= _ROOT_TOLERANCE * scale:  # a jump is no root
             roots.append(float(root))
     roots = sorted(set(roots))
     if not roots:

@@ -63,5 +63,7 @@ def test_a_coarse_mesh_is_warned_about_with_its_expected_error(capsys):
     assert "about 0.6 %" in warning
 
 
-def test_a_hundred_thousand_modes_are_refused(capsys):
-    _refused(["modes", "martini", "--count", "100000"], capsys, "more than 1000 modes")
+def test_a_million_modes_are_refused_by_their_memory_and_max_memory_moves_the_bound(capsys):
+    # No fixed cap: the modes' estimated memory (20 kB each at the default mesh) against the limit.
+    _refused(["modes", "martini", "--count", "1000000"], capsys, "1000000 modes of 'martini'")
+    _refused(["modes", "cylinder", "--count", "40", "--max-memory", "0.0005"], capsys, "0.0008 GB")

@@ -55,8 +55,6 @@ def add_task_arguments(parser: argparse.ArgumentParser, *, with_start: bool) -> 
 
 def task_from_arguments(args: argparse.Namespace) -> Task | None:
     """The task the options ask for, or None for the straight line of --distance."""
-    from sloshtray.control.task.task import load_task, task_from_mapping
-
     fields: dict[str, Any] = {}
     for name in ("goal", "via", "yaw", "path", "tolerance"):
         if getattr(args, name) is not None:
@@ -67,6 +65,8 @@ def task_from_arguments(args: argparse.Namespace) -> Task | None:
                 "Give the task either as --task FILE or as options (--start, --goal, --path, ...), "
                 "not both."
             )
+        from sloshtray.control.task.task import load_task
+
         task = load_task(args.task)
         if "tolerance" in fields:
             if not args.tolerance > 0:
@@ -89,4 +89,6 @@ def task_from_arguments(args: argparse.Namespace) -> Task | None:
         fields["fastest"] = True
     else:
         fields["duration"] = move_duration(args)
+    from sloshtray.control.task.task import task_from_mapping
+
     return task_from_mapping(fields, "options", Path.cwd())

@@ -35,11 +35,6 @@ from sloshtray.identification.geometry.meshing import meridian_mesh, volume_mesh
 from sloshtray.identification.pendulum_model import DEFAULT_DENSITY, DEFAULT_GRAVITY
 
 
-def default_model_kind(container: Container) -> str:
-    """The FE discretisation a container gets unless asked otherwise: axisymmetric where it can be."""
-    return "axisymmetric" if container.kind == "axisymmetric" else "3d"
-
-
 class Discretisation(Protocol):
     """What ``AxisymmetricDiscretisation`` and ``VolumeDiscretisation`` provide."""
 

@@ -13,6 +13,7 @@ above the n-th frequency found; each (m, n) counts once, as in a symmetric half 
 from __future__ import annotations
 
 import itertools
+import math
 import sys
 from dataclasses import dataclass
 
@@ -27,6 +28,8 @@ from sloshtray.identification.fe.model import (
     check_model_kind,
 )
 from sloshtray.identification.geometry.container import Container
+from sloshtray.identification.geometry.meshing import default_mesh_size
+from sloshtray.sizes import check_memory
 
 # Participation (effective-mass share) above which sway/pitch excite a mode. The 3-D mesh's small
 # asymmetry leaks ~1e-5 into modes of other azimuthal orders; the excited ones are far above.
@@ -100,6 +103,25 @@ def model_modes(fe_model: FEModel, count: int) -> list[SloshingMode]:
     return modes
 
 
+# Kept per mode: its surface shape and record; measured with tracemalloc on the Martini glass at the
+# default axisymmetric mesh (120 modes: 19 kB each, with the FE model of the last order).
+MODE_BYTES = 2e4
+MESH_KIND = {"axisymmetric": "meridian", "3d": "volume"}
+
+
+def check_mode_count(container: Container, count: int, model: str, mesh_size: float | None) -> None:
+    """Refuse (InputError) a mode count whose modes would not fit in the memory limit: the shapes
+    grow with the surface nodes, (default size / mesh size) per axis of the free surface."""
+    kind = MESH_KIND[model]
+    size = default_mesh_size(container, kind) if mesh_size is None else mesh_size
+    if not (isinstance(size, int | float) and math.isfinite(size) and size > 0):
+        return  # the mesher refuses it with its own sentence
+    per_mode = MODE_BYTES * (default_mesh_size(container, kind) / size) ** (
+        1 if model == "axisymmetric" else 2
+    )
+    check_memory(f"{count} modes of {container.name!r} at mesh size {size:g} m", count * per_mode)
+
+
 def compute_modes(
     container: Container,
     count: int = 30,
@@ -115,6 +137,7 @@ def compute_modes(
     if isinstance(count, bool) or int(count) != count or count <= 0:
         raise InputError(f"count must be a whole number ≥ 1, got {count!r}.")
     count = int(count)
+    check_mode_count(container, count, model, mesh_size)
     if model == "3d":
         return model_modes(build_fe_model(container, "3d", mesh_size, half=True), count)
     of_order = axisymmetric_orders(container, mesh_size)

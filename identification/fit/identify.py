@@ -9,24 +9,23 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
 
 from sloshtray.errors import InputError
-from sloshtray.identification.fe.harmonic_response import HarmonicResponse, harmonic_response
-from sloshtray.identification.fe.model import FEModel, build_fe_model, default_model_kind
-from sloshtray.identification.fe.sloshing_modes import EXCITABLE_THRESHOLD, model_modes
+from sloshtray.identification.fe.model_kind import default_model_kind
 from sloshtray.identification.fit.cache import IdentificationCache, cache_key
-from sloshtray.identification.fit.elevation_fit import fit_elevation_output
 from sloshtray.identification.fit.frequency_grid import FrequencyGrid, automatic_grid, user_grid
 from sloshtray.identification.fit.identifiability import Identifiability, analyse_identifiability
-from sloshtray.identification.fit.modal_estimate import modal_pendulums, modal_theta
-from sloshtray.identification.fit.pendulum_fit import fit_pendulum_model, pendulum_lengths
 from sloshtray.identification.fit.transfer_data import TransferData, TransferScales
 from sloshtray.identification.geometry.container import Container, load_container
 from sloshtray.identification.pendulum_model import PendulumModel
+
+if TYPE_CHECKING:  # the FE stack is imported only to identify (a cached model needs none of it)
+    from sloshtray.identification.fe.harmonic_response import HarmonicResponse
+    from sloshtray.identification.fe.model import FEModel
 
 PLOT_POINTS = 150  # the paper's 150 harmonic frequencies (Sect. 5.2), for the plots
 PLOT_RANGE = 1.25  # plots reach this factor above the frequency of interest
@@ -176,6 +175,12 @@ def _identify(
     scales: TransferScales,
     pivot_height: float,
 ) -> IdentificationResult:
+    from sloshtray.identification.fe.model import build_fe_model
+    from sloshtray.identification.fe.sloshing_modes import EXCITABLE_THRESHOLD, model_modes
+    from sloshtray.identification.fit.elevation_fit import fit_elevation_output
+    from sloshtray.identification.fit.modal_estimate import modal_pendulums, modal_theta
+    from sloshtray.identification.fit.pendulum_fit import fit_pendulum_model, pendulum_lengths
+
     n = settings.n_pendulums
     fe = build_fe_model(container, model=settings.fe_model, mesh_size=settings.mesh_size)
     modes = model_modes(fe, fe.condensation.eigenvalues.size)  # the `modes` command's definitions
@@ -263,6 +268,8 @@ def _fe_data(
     excitable: np.ndarray,
 ) -> FEData:
     """Harmonic FE data on the fit grid (with wall elevations) and on the plot grid; reciprocity."""
+    from sloshtray.identification.fe.harmonic_response import harmonic_response
+
     plot_omega = 2 * np.pi * np.linspace(0, PLOT_RANGE * grid.fmax_hz, PLOT_POINTS + 1)[1:]
     in_range = frequencies <= PLOT_RANGE * grid.fmax_hz
     points = fe.wall_points

@@ -16,9 +16,12 @@ the liquid's; its inertia is left at zero.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
-from sloshtray.identification.fe.model import FEModel
+if TYPE_CHECKING:
+    from sloshtray.identification.fe.model import FEModel
 
 
 def modal_pendulums(fe: FEModel) -> tuple[np.ndarray, np.ndarray]:

@@ -18,7 +18,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from scipy.optimize import minimize
 
 from sloshtray.errors import SloshtrayError
 from sloshtray.identification.fit.parameter_vector import model_from_theta, transfer_jacobian
@@ -78,6 +77,8 @@ def fit_pendulum_model(
     SLSQP starts from the paper's initial guess and from each of ``starts`` (e.g. the modal
     estimate); the lowest objective wins (the first on a tie), so the result is deterministic.
     """
+    from scipy.optimize import minimize  # slow to import: only an identification fits
+
     lengths = np.asarray(lengths, dtype=float)
     n = lengths.size
     g = scales.g

@@ -12,8 +12,6 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
-from scipy.optimize import brentq
-
 from sloshtray.errors import InputError
 from sloshtray.identification.geometry.profile import Profile
 from sloshtray.identification.geometry.surface_cut import (
@@ -153,6 +151,8 @@ def _fill_height(data: dict[str, Any], rim: float, volume: Any) -> float:
         if value > rim:
             raise InputError(f"fill_height = {value:g} m lies above the rim ({rim:g} m)")
         return float(value)
+    from scipy.optimize import brentq  # slow to import: only a container filled by volume
+
     value = data["fill_volume"]
     if not _is_number(value) or not math.isfinite(value) or value <= 0:
         raise InputError(f"fill_volume must be a positive volume in m³, not {value!r}")

@@ -15,10 +15,10 @@ from math import comb
 import numpy as np
 import numpy.typing as npt
 from numpy.polynomial import Polynomial
-from scipy.interpolate import CubicSpline
-from scipy.optimize import brentq
+from scipy.linalg import solve_banded
 
 from sloshtray.errors import InputError
+from sloshtray.roots import bracketed_root
 
 # Gauss-Legendre rule on [0, 1], exact for polynomials up to degree 19 (r² z z' of a cubic is 11).
 _GAUSS_T, _GAUSS_W = np.polynomial.legendre.leggauss(10)
@@ -172,7 +172,7 @@ class Profile:
 
 def _parameter_at_height(piece: np.ndarray, z: float) -> float:
     """The parameter t where a piece whose z rises through ``z`` reaches it."""
-    return float(brentq(lambda t: bezier_points(piece, t)[0, 1] - z, 0.0, 1.0, xtol=1e-15))
+    return bracketed_root(lambda t: bezier_points(piece, t)[:, 1] - z, 0.0, 1.0)
 
 
 def _check_points(points: npt.ArrayLike) -> np.ndarray:
@@ -215,15 +215,30 @@ def _check_points(points: npt.ArrayLike) -> np.ndarray:
     return pts
 
 
+def _spline_slopes(h: np.ndarray, pts: np.ndarray) -> np.ndarray:
+    """Tangents d(r, z)/ds at the knots of the C2 cubic spline: leaving the axis horizontally
+    (tangent (1, 0)) and free at the rim (zero second derivative), from the tridiagonal
+    continuity equations h_i m_{i−1} + 2 (h_{i−1} + h_i) m_i + h_{i−1} m_{i+1} = 3 (h_i δ_{i−1} + h_{i−1} δ_i)."""
+    n = len(pts)
+    delta = np.diff(pts, axis=0) / h[:, None]
+    bands = np.zeros((3, n))  # solve_banded's (1, 1) layout: super-, main and sub-diagonal
+    rhs = np.zeros((n, 2))
+    bands[1, 0], rhs[0] = 1.0, (1.0, 0.0)  # m_0 = (1, 0)
+    bands[0, 2:] = h[:-1]
+    bands[1, 1:-1] = 2 * (h[:-1] + h[1:])
+    bands[2, :-2] = h[1:]
+    rhs[1:-1] = 3 * (h[1:, None] * delta[:-1] + h[:-1, None] * delta[1:])
+    bands[2, -2], bands[1, -1], rhs[-1] = 1.0, 2.0, 3 * delta[-1]  # m_{n−1} + 2 m_n = 3 δ_{n−1}
+    return solve_banded((1, 1), bands, rhs)
+
+
 def _smooth_pieces(pts: np.ndarray) -> tuple[np.ndarray, ...]:
-    """Cubic Bézier pieces of the C2 spline through pts (chord-length parameter)."""
-    s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))])
-    spline = CubicSpline(s, pts, axis=0, bc_type=((1, np.array([1.0, 0.0])), (2, np.zeros(2))))
-    pieces = []
-    for i, ds in enumerate(np.diff(s)):
-        c3, c2, c1, c0 = spline.c[:, i, :]  # power basis in (s - s_i)
-        a1, a2, a3 = c1 * ds, c2 * ds**2, c3 * ds**3
-        control = np.array([c0, c0 + a1 / 3, c0 + 2 * a1 / 3 + a2 / 3, c0 + a1 + a2 + a3])
-        control[0], control[-1] = pts[i], pts[i + 1]  # exact end points
-        pieces.append(control)
-    return tuple(pieces)
+    """Cubic Bézier pieces of the C2 spline through pts (chord-length parameter s): the Hermite
+    piece from p_i to p_{i+1} with tangents m_i, m_{i+1} has control points p_i, p_i + m_i h_i/3,
+    p_{i+1} − m_{i+1} h_i/3, p_{i+1}."""
+    h = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    m = _spline_slopes(h, pts)
+    return tuple(
+        np.array([pts[i], pts[i] + m[i] * h[i] / 3, pts[i + 1] - m[i + 1] * h[i] / 3, pts[i + 1]])
+        for i in range(len(h))
+    )

@@ -16,11 +16,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import gmsh
 import numpy as np
 
 from sloshtray.errors import InputError
-from sloshtray.identification.geometry.gmsh_session import gmsh_model
 from sloshtray.identification.geometry.surface_mesh import SurfaceMesh
 
 
@@ -203,6 +201,10 @@ def _triangulate_loops(
     holes, as the boundary of an outward surface below the plane does. gmsh meshes the region with
     one segment per loop edge, so the cap shares its edges with the clipped surface.
     """
+    import gmsh  # only a mesh container is cut (gmsh is slow to import)
+
+    from sloshtray.identification.geometry.gmsh_session import gmsh_model
+
     xy = points[:, :2]
     area = [_signed_area(xy[loop]) for loop in loops]
     outers = [i for i, a in enumerate(area) if a < 0]

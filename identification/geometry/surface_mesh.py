@@ -11,7 +11,6 @@ import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
-import meshio
 import numpy as np
 
 from sloshtray.errors import InputError
@@ -73,6 +72,8 @@ class SurfaceMesh:
 
 def read_triangles(path: Path) -> tuple[np.ndarray, np.ndarray]:
     """Vertices (n, 3) and triangles (m, 3) of a surface file, duplicate vertices merged."""
+    import meshio  # only a mesh container reads one (meshio is slow to import)
+
     try:
         with warnings.catch_warnings():  # meshio's STL reader probes binary first and may overflow
             warnings.simplefilter("ignore", RuntimeWarning)

@@ -12,7 +12,6 @@ from typing import TYPE_CHECKING, Any
 
 from sloshtray.arguments import positive_float, positive_int
 from sloshtray.defaults import MODEL_KINDS
-from sloshtray.errors import InputError
 from sloshtray.files import check_outputs, write_json
 
 if TYPE_CHECKING:  # the declarations stay light: the FE stack is imported when the command runs
@@ -20,8 +19,6 @@ if TYPE_CHECKING:  # the declarations stay light: the FE stack is imported when 
 
 NAME = "modes"
 HELP = "compute the lowest sloshing modes of a container's liquid (FE eigen analysis)"
-MAX_COUNT = 1000
-_MESH_KIND = {"axisymmetric": "meridian", "3d": "volume"}
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -70,17 +67,12 @@ def format_table(modes: list[SloshingMode]) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Compute, print, write."""
-    from sloshtray.identification.fe.model import default_model_kind
-    from sloshtray.identification.fe.sloshing_modes import compute_modes
+    from sloshtray.identification.fe.model_kind import default_model_kind
+    from sloshtray.identification.fe.sloshing_modes import MESH_KIND, compute_modes
     from sloshtray.identification.geometry.container import load_container
     from sloshtray.identification.geometry.meshing import default_mesh_size
 
     check_outputs({"--json": args.json}, {"CONTAINER": args.container})
-    if args.count > MAX_COUNT:
-        raise InputError(
-            f"--count {args.count} asks for more than {MAX_COUNT} modes; each takes FE eigen "
-            "solves (40 modes of the Martini glass: ~8 s), so ask for fewer."
-        )
     container = load_container(args.container)
     kind = args.model or default_model_kind(container)
     modes = compute_modes(
@@ -97,7 +89,7 @@ def run(args: argparse.Namespace) -> int:
         document = {
             "container": container.summary(),
             "model": kind,
-            "mesh_size": args.mesh_size or default_mesh_size(container, _MESH_KIND[kind]),
+            "mesh_size": args.mesh_size or default_mesh_size(container, MESH_KIND[kind]),
             "modes": [mode_record(mode) for mode in modes],
         }
         write_json(args.json, document)

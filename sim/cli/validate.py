@@ -61,7 +61,8 @@ def run(args: argparse.Namespace) -> int:
     """Plan, run both models, print the figures of merit and write the requested files."""
     from sloshtray.control.validation.fe_check import validate_plan
     from sloshtray.control.validation.plot import plot_snapshots, plot_validation
-    from sloshtray.identification.fe.model import build_fe_model, default_model_kind
+    from sloshtray.identification.fe.model import build_fe_model
+    from sloshtray.identification.fe.model_kind import default_model_kind
     from sloshtray.identification.model_source import resolve
 
     check_outputs(

@@ -24,7 +24,8 @@ from sloshtray.control.task.task import load_task
 from sloshtray.control.validation.fe_check import validate_plan
 from sloshtray.defaults import CONTROL_MODES, PHYSICS_RATE, SAMPLE_RATE
 from sloshtray.errors import SloshtrayError
-from sloshtray.identification.fe.model import build_fe_model, default_model_kind
+from sloshtray.identification.fe.model import build_fe_model
+from sloshtray.identification.fe.model_kind import default_model_kind
 from sloshtray.identification.geometry.container import Container, load_container
 from sloshtray.identification.model_json import model_from_dict
 from sloshtray.identification.model_source import container_source

@@ -18,7 +18,8 @@ import numpy as np
 from sloshtray.control.planner import plan_maneuver
 from sloshtray.control.validation.fe_check import validate_plan
 from sloshtray.defaults import STEPS_PER_PERIOD
-from sloshtray.identification.fe.model import build_fe_model, default_model_kind
+from sloshtray.identification.fe.model import build_fe_model
+from sloshtray.identification.fe.model_kind import default_model_kind
 from sloshtray.identification.fe.transient import highest_mode_of_interest, simulate_fe_transient
 from sloshtray.identification.geometry.container import load_container
 from sloshtray.identification.model_source import load_model
