@@ -270,3 +270,41 @@ def test_an_explicit_duration_overrides_the_task_files(tmp_path):
         task_from_arguments(
             parser.parse_args(["episode", "martini", "--task", "lift", "--start=0,0.3,0.2"])
         )
+
+
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        ("start = [0, 0.3, nan]\ngoal = [0.1, 0.3, 0.25]\nduration = 1.0", "'start'"),
+        (
+            "start = [0, 0.3, 0.25]\nvia = [[0, 0.3, 0.25]]\ngoal = [0.2, 0.3, 0.25]\nduration = 1",
+            "repeats",
+        ),
+        (
+            "start = [0, 0.3, 0.25]\nvia = [[0.3, 0.3, 0.25]]\ngoal = [0, 0.31, 0.25]\nduration = 1",
+            "doubles back",
+        ),
+        ('path = "p.csv"\nduration = 2.0', "NaN"),
+        (
+            "start = [0, 0.3, 0.25]\nvia = [[0.2, 0.3, 0.25]]\ngoal = [0.2, 0.5, 0.25]\nduration = 1.2",
+            "too short for the tolerance",
+        ),
+    ],
+)
+def test_bad_task_files_exit_2_with_one_sentence_and_no_file(tmp_path, capsys, text, words):
+    model_file, task, record = tmp_path / "m.json", tmp_path / "t.toml", tmp_path / "out.json"
+    write_model(cylinder_model(0.04, 0.05, 3), model_file)
+    (tmp_path / "p.csv").write_text("t,x,y,z\n0,0,0.3,0.25\n1,nan,0.3,0.25\n2,0.2,0.3,0.25\n")
+    task.write_text(text + "\n")
+    argv = [
+        "plan",
+        str(model_file),
+        "--task",
+        str(task),
+        "--no-robot-limits",
+        "--json",
+        str(record),
+    ]
+    assert cli.main([*argv, "--sample-rate", "300"]) == 2
+    err = capsys.readouterr().err
+    assert words in err and err.count("\n") == 1 and not record.exists()
