@@ -199,22 +199,28 @@ def test_container_pose_is_exact_and_rests_at_the_distance(plans, model):
 def _nonlinear_first_pendulum(model, trajectory, origin_x):
     """Peak |φ_1| of the EXACT (large-angle) first pendulum hinged in the container, by solve_ivp.
 
-    l θ̈ = ẍ_h cos θ − (z̈_h + g) sin θ, θ = φ + φ_1, hinge h = O + R(φ)(0, 0, −L_1).
+    l θ̈ = ẍ_h cos θ − (z̈_h + g) sin θ, θ = φ + φ_1, hinge h = O + R(φ)(0, 0, −L_1). The hinge's
+    acceleration is known on the samples; one spline of it keeps the right-hand side cheap, and the
+    8th-order DOP853 reaches the tolerance in few steps.
     """
     t, g, first = trajectory.t, model.g, model.pendulums[0]
-    acceleration = CubicSpline(t, np.gradient(np.gradient(origin_x, t), t))
-    pitch = CubicSpline(t, trajectory.phi)
-    lift = CubicSpline(t, trajectory.container_origin()[:, 2])
+    phi, phid, phidd = trajectory.phi, trajectory.phid, trajectory.phidd
+    lift = CubicSpline(t, trajectory.container_origin()[:, 2])(t, 2)
+    hinge_x = np.gradient(np.gradient(origin_x, t), t) - first.L * (
+        np.cos(phi) * phidd - np.sin(phi) * phid**2
+    )
+    hinge_z = lift + first.L * (np.sin(phi) * phidd + np.cos(phi) * phid**2)
+    hinge = CubicSpline(t, np.stack([hinge_x, hinge_z + g], axis=1))
 
     def rhs(time, state):
-        phi, phid, phidd = pitch(time), pitch(time, 1), pitch(time, 2)
-        xh = acceleration(time) - first.L * (np.cos(phi) * phidd - np.sin(phi) * phid**2)
-        zh = lift(time, 2) + first.L * (np.sin(phi) * phidd + np.cos(phi) * phid**2)
+        xh, zh_g = hinge(time)
         theta = state[0]
-        return [state[1], (xh * np.cos(theta) - (zh + g) * np.sin(theta)) / first.l]
+        return [state[1], (xh * np.cos(theta) - zh_g * np.sin(theta)) / first.l]
 
-    solution = solve_ivp(rhs, (0, t[-1]), [0.0, 0.0], t_eval=t, rtol=1e-10, atol=1e-13)
-    return np.abs(solution.y[0] - trajectory.phi).max()
+    solution = solve_ivp(
+        rhs, (0, t[-1]), [0.0, 0.0], t_eval=t, rtol=1e-10, atol=1e-13, method="DOP853"
+    )
+    return np.abs(solution.y[0] - phi).max()
 
 
 def test_large_pitch_compensation_keeps_mode_1_quiet_in_the_exact_pendulum(plans, model):

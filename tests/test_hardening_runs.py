@@ -8,6 +8,7 @@ import pytest
 from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.model_json import model_to_dict, write_model
 from sloshtray.sim.cli import main
+from sloshtray.sim.sweep import runner
 from sloshtray.sim.sweep.point import SweepOptions, open_sweep_store
 from sloshtray.sim.sweep.store import read_rows
 
@@ -51,7 +52,12 @@ def test_a_second_sweep_on_one_file_is_refused(model_file, tmp_path, capsys):
     assert not out.exists()  # the first never wrote a row, so it leaves no file either
 
 
-def test_an_unreachable_dask_scheduler_is_one_sentence_and_no_file(model_file, tmp_path, capsys):
+def test_an_unreachable_dask_scheduler_is_one_sentence_and_no_file(
+    model_file, tmp_path, capsys, monkeypatch
+):
+    monkeypatch.setattr(
+        runner, "DASK_TIMEOUT", 0.5
+    )  # the connection is refused: no need to wait 5 s
     out = tmp_path / "s.csv"
     assert _sweep(model_file, out, "--duration", "1.6", "--dask", "tcp://127.0.0.1:9") == 2
     err = capsys.readouterr().err.strip().splitlines()

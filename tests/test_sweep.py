@@ -1,7 +1,10 @@
 """Sweeps: every point lands in the CSV once, a crash loses nothing, dask gives the same numbers."""
 
+import os
+import signal
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -89,28 +92,57 @@ def test_interrupted_sweep_resumes_without_computing_a_point_twice(model, tmp_pa
     assert run_grid(model, path) == (0, 9)
 
 
-def test_killed_command_line_sweep_resumes(model, tmp_path):
-    """A real SIGKILL of `sloshtray sweep`, then the same command again: all points, each once."""
+def _live_parents() -> dict[int, int]:
+    """pid -> parent pid of every live process (from /proc; a zombie has died)."""
+    parents = {}
+    for entry in filter(str.isdigit, os.listdir("/proc")):
+        try:
+            stat = open(f"/proc/{entry}/stat").read()
+        except OSError:
+            continue
+        state, parent = stat[stat.rindex(")") + 2 :].split()[:2]
+        if state != "Z":
+            parents[int(entry)] = int(parent)
+    return parents
+
+
+def _descendants(pid: int) -> set[int]:
+    parents, found, frontier = _live_parents(), set(), {pid}
+    while frontier:
+        frontier = {child for child, parent in parents.items() if parent in frontier} - found
+        found |= frontier
+    return found
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+def test_killed_command_line_sweep_resumes_and_leaves_no_worker(model, tmp_path, capsys):
+    """A real SIGKILL of `sloshtray sweep --workers 2` while its workers compute: they die with it
+    (none lives on holding the caller's pipes), then the same command again computes only the
+    missing points: all points, each once."""
     write_model(model, tmp_path / "model.json")
     out = tmp_path / "s.csv"
-    command = [
-        sys.executable, "-m", "sloshtray.sim.cli", "sweep", str(tmp_path / "model.json"),
-        "--tray-mass", "0.1:1:6", "--duration", "1.2:2:6", "--workers", "1", "--out", str(out),
+    words = [
+        "sweep", str(tmp_path / "model.json"), "--tray-mass", "0.1:1:6", "--duration", "1.2:2:6",
+        "--workers", "2", "--out", str(out),
     ]  # fmt: skip
-    process = subprocess.Popen(command, stderr=subprocess.DEVNULL)
-    for _ in range(600):
-        if out.exists() and out.read_text().count("\n") > 5:
-            break
-        try:
-            process.wait(timeout=0.05)
-            break
-        except subprocess.TimeoutExpired:
-            pass
+    process = subprocess.Popen(
+        [sys.executable, "-m", "sloshtray", *words], stderr=subprocess.DEVNULL
+    )
+    deadline = time.monotonic() + 120
+    while not (out.exists() and out.read_text().count("\n") > 1):  # a worker's first row
+        assert process.poll() is None and time.monotonic() < deadline
+        time.sleep(0.01)
+    workers = _descendants(process.pid)
     process.kill()
-    process.wait()
-    before = out.read_text().count("\n") - 1 if out.exists() else 0
-    result = subprocess.run(command, capture_output=True, text=True, check=True, timeout=120)
-    assert f"{36 - before} computed, {before} already" in result.stderr
+    assert process.wait() == -signal.SIGKILL, "the sweep ended before it was killed"
+    assert len(workers) >= 3  # the forkserver and its two workers (and multiprocessing's tracker)
+    deadline = time.monotonic() + 5  # measured: workers 0.1 s, the forkserver's exit 1.4 s loaded
+    while workers & set(_live_parents()):
+        assert time.monotonic() < deadline, "a worker outlived the killed sweep by 5 s"
+        time.sleep(0.02)
+    before = out.read_text().count("\n") - 1
+    assert main(words) == 0
+    assert f"{36 - before} computed, {before} already" in capsys.readouterr().err
     assert len(by_key(read_rows(out))) == 36
 
 

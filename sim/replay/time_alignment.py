@@ -7,8 +7,8 @@ never set by hand, in two steps:
    predicted onset (first instant the predicted height passes the same threshold);
 2. fine: the normalised cross-correlation r = Σ p m / √(Σ p² Σ m²) of the predicted height p with the
    measured one m from 0.5 s of rest before the motion start to the motion end (trajectory clock),
-   maximised over shifts within ±1.5 s of the coarse one (2 ms grid, then a parabola through the best
-   three). The correlation is not centred: both heights are zero at rest, and that quiet start pins
+   maximised over shifts within ±1.5 s of the coarse one (a grid of at most 2 ms that divides the
+   trajectory's step, then a parabola through the best three). The correlation is not centred: both heights are zero at rest, and that quiet start pins
    the onset (a centred, Pearson correlation cannot tell a smooth rise from a shifted one).
 
 Why the whole motion and not only its first second or two: on the 48 AntiSloshing traces the measured
@@ -82,22 +82,36 @@ def align(
     coarse = measured_onset - predicted_onset
     window = (motion_start - QUIET_LEAD, motion_end)
     inside = (tp >= window[0]) & (tp <= window[1])
-    t_window, reference = tp[inside], hp[inside]
-    shifts = coarse + np.arange(
-        -SEARCH_HALF_WIDTH, SEARCH_HALF_WIDTH + SEARCH_STEP / 2, SEARCH_STEP
-    )
-    scores = np.array([_cosine(reference, np.interp(t_window + s, tm, hm)) for s in shifts])
+    shifts, scores = _correlations(tp[inside], hp[inside], tm, hm, coarse)
     best = int(np.nanargmax(scores))
-    shift = float(shifts[best])
+    shift, step = float(shifts[best]), float(shifts[1] - shifts[0])
     if 0 < best < shifts.size - 1:
         left, centre, right = scores[best - 1 : best + 2]
         curvature = left - 2 * centre + right
         if curvature < 0:
-            shift += 0.5 * SEARCH_STEP * (left - right) / curvature
+            shift += 0.5 * step * (left - right) / curvature
     return TimeAlignment(shift, float(coarse), float(scores[best]), window)
 
 
-def _cosine(a: np.ndarray, b: np.ndarray) -> float:
-    """Uncentred correlation Σab / √(Σa² Σb²) of two equally long samples; nan when one is zero."""
-    scale = np.sqrt((a @ a) * (b @ b))
-    return float(a @ b / scale) if scale > 0 else float("nan")
+def _correlations(
+    t_window: np.ndarray, reference: np.ndarray, tm: np.ndarray, hm: np.ndarray, coarse: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """The shifts within ±SEARCH_HALF_WIDTH of ``coarse`` and the correlation r of each.
+
+    The shift grid divides the (uniform) trajectory step into q ≤ SEARCH_STEP parts, so every shifted
+    sample t_i + s_k lies on one fine grid: the measured height is interpolated there once, and the
+    sums Σ p m and Σ m² for all shifts are strided dot products (nan where m is zero).
+    """
+    n = t_window.size
+    dt = (t_window[-1] - t_window[0]) / (n - 1) if n > 1 else SEARCH_STEP
+    q = max(1, int(np.ceil(dt / SEARCH_STEP - 1e-6)))
+    step = dt / q
+    half = round(SEARCH_HALF_WIDTH / step)
+    shifts = coarse + step * np.arange(-half, half + 1)
+    grid = t_window[0] + shifts[0] + step * np.arange(q * (n - 1) + 2 * half + 1)
+    measured = np.interp(grid, tm, hm)
+    samples = np.lib.stride_tricks.sliding_window_view(measured, q * (n - 1) + 1)[:, ::q]
+    product = np.einsum("kn,n->k", samples, reference)
+    scale = np.sqrt(np.einsum("kn,kn->k", samples, samples) * (reference @ reference))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return shifts, np.where(scale > 0, product / scale, np.nan)

@@ -8,7 +8,10 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import select
 import sys
+import threading
+import time
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Any
@@ -30,18 +33,48 @@ def _single_threaded() -> None:
     threadpool_limits(limits=1)
 
 
-def _local_worker(parent: int) -> None:
-    """Initialiser of a local worker process: one BLAS thread, and death with its parent (Linux's
-    PR_SET_PDEATHSIG), so a SIGKILLed sweep leaves no worker holding the caller's pipes."""
+def _local_worker(caller: int) -> None:
+    """Initialiser of a local worker process: one BLAS thread, and death with the sweep's process
+    (``caller``), so a SIGKILLed sweep leaves no worker holding the caller's pipes."""
     _single_threaded()
-    if sys.platform.startswith("linux"):
-        import ctypes
-        import signal
+    threading.Thread(target=_exit_after, args=(caller,), daemon=True).start()
 
-        pr_set_pdeathsig = 1
-        ctypes.CDLL(None, use_errno=True).prctl(pr_set_pdeathsig, signal.SIGKILL)
-        if os.getppid() != parent:  # the parent died before the call
-            os._exit(1)
+
+def _exit_after(caller: int) -> None:
+    """Exit this process when ``caller`` ends: woken by its pidfd (Linux), else polled each 0.2 s.
+
+    (The parent of a worker is the forkserver, which itself waits for its workers, so the parent-death
+    signal of Linux would never fire.)"""
+    try:
+        select.select([os.pidfd_open(caller)], [], [])
+    except ProcessLookupError:
+        pass
+    except (AttributeError, OSError):
+        while _alive(caller):
+            time.sleep(0.2)
+    os._exit(1)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+def _worker_context() -> multiprocessing.context.BaseContext:
+    """Workers forked from a forkserver that has imported the sweep's code once: a fresh
+    single-threaded interpreter (a fork of this process, with its threads - a dask client, gmsh's
+    lock, BLAS pools - could inherit a held lock and hang), and no import per worker, nor per sweep
+    of the same process (the forkserver lives as long as its caller)."""
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("spawn")
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload([evaluate_point.__module__])
+    return context
 
 
 def _local_results(
@@ -52,11 +85,8 @@ def _local_results(
             for point in points:
                 yield evaluate_point(model_record, point, options)
         return
-    # Fresh interpreters, not forks: a fork of a process with threads (a dask client, gmsh's lock,
-    # BLAS pools) can inherit a held lock and hang.
-    context = multiprocessing.get_context("spawn")
     with ProcessPoolExecutor(
-        workers, mp_context=context, initializer=_local_worker, initargs=(os.getpid(),)
+        workers, mp_context=_worker_context(), initializer=_local_worker, initargs=(os.getpid(),)
     ) as pool:
         futures = [pool.submit(evaluate_point, model_record, p, options) for p in points]
         try:
