@@ -33,6 +33,21 @@ def test_a_plan_of_days_is_refused_with_its_estimate(model_file, capsys):
     )
 
 
+def test_an_episode_of_days_of_physics_is_refused_before_any_work(tmp_path, capsys):
+    """2.9 s at 10 MHz is 2.9e7 MuJoCo steps, ~35 GB of traces: refused from the estimate at once."""
+    record = tmp_path / "e.json"
+    episode = ["episode", "martini", "--json", str(record)]
+    _refused([*episode, "--physics-rate", "1e7"], capsys, "2.87e+07 physics steps", "34.5 GB")
+    _refused(
+        [*episode, "--physics-rate", "2e4", "--max-memory", "0.01"],
+        capsys,
+        "5.75e+04 physics steps",
+        "limit of 0.01 GB",
+        "--max-memory",
+    )
+    assert not record.exists()
+
+
 def test_a_tenth_of_a_millimetre_mesh_is_refused_before_meshing(capsys):
     _refused(["modes", "martini", "--mesh-size", "1e-5"], capsys, "mesh_size 1e-05 m", "GB")
     _refused(["identify", "martini", "--mesh-size", "1e-5"], capsys, "GB")

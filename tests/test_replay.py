@@ -165,6 +165,26 @@ def test_malformed_trace_is_one_sentence_with_file_and_line(tmp_path, capsys):
     assert not out.exists() and not png.exists() and list(tmp_path.glob("*.part*")) == []
 
 
+def test_a_shift_longer_than_the_recording_exits_3(tmp_path, capsys):
+    """The trajectory's clock 100 s late against a 21 s recording: the fitted shift (about -93 s)
+    cannot be a real alignment, so the command says so and exits 3 (issue 16), keeping its JSON."""
+    stem = "TRD_3D_0.3m_3s_270deg"
+    rows = (TRACES / f"{stem}_trajectory.csv").read_text().splitlines()
+    late = [rows[0]] + [
+        f"{float(r.split(',', 1)[0]) + 100:.3f},{r.split(',', 1)[1]}" for r in rows[1:]
+    ]
+    trajectory = tmp_path / f"{stem}_trajectory.csv"
+    trajectory.write_text("\n".join(late) + "\n")
+    out = tmp_path / "late.json"
+    height = TRACES / f"{stem}_height.csv"
+    status = main(["replay", str(trajectory), "--height", str(height), "--json", str(out)])
+    err = capsys.readouterr().err
+    assert status == 3
+    assert "is longer than the 20.7 s recording" in err and "exit status 3" in err
+    (record,) = json.loads(out.read_text())["traces"]
+    assert record["shift"] == pytest.approx(7.03 - 100, abs=0.05)  # the shipped trace's 7.03 s
+
+
 def test_batch_over_the_shipped_folder(tmp_path, model):
     """Batch mode over the shipped folder: JSON with every trace and its sensitivity, the table and
     the plots; the identified preset and the closed form predict peaks within 10 % of each other."""

@@ -54,12 +54,16 @@ from sloshtray.sim.robot.seeds import task_seed
 from sloshtray.sim.robot.servo import feedforward_ctrl, servo_gains
 from sloshtray.sim.robot.spline_ik import track_with_spline
 from sloshtray.sim.robot.workspace import TaskPlacement
+from sloshtray.sizes import check_memory
 
 # Rest before the move: the arm sags under the payload (servo loops settle in ~0.1 s) and the
 # pendulums, critically damped meanwhile, come to rest: (1 + ωt)e^{−ωt} < 1e-3 for ω_1 t ≥ 10.
 SETTLE_MIN_SECONDS = 0.25
 SETTLE_PERIODS = 10.0  # [1/ω_1]
 SETTLE_DAMPING_RATIO = 1.0  # pendulum damping during the settling only
+BYTES_PER_PHYSICS_STEP = 1200
+"""Memory of one physics step at peak: the rollout's states and sensors, the servo references and
+the traces (tracemalloc: 1030 B per step for the three-pendulum Martini episode)."""
 
 
 @dataclass(frozen=True)
@@ -331,6 +335,11 @@ def run_episode(
     damping = None if options.damping_ratios is None else np.asarray(options.damping_ratios)
     dt = float(trajectory.t[1] - trajectory.t[0])
     substeps = steps_per_sample(dt, options.physics_rate)
+    steps = (trajectory.t.size - 1) * substeps
+    check_memory(
+        f"An episode of {trajectory.t[-1]:g} s at {substeps / dt:g} Hz ({steps:.3g} physics steps)",
+        steps * BYTES_PER_PHYSICS_STEP,
+    )
     setup = EpisodeSetup.build(model, inner_profile, substeps / dt, options.glass, damping, robot)
     scene = setup.scene
 
