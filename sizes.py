@@ -9,6 +9,9 @@ someone who means it.
 
 from __future__ import annotations
 
+import contextlib
+from collections.abc import Iterator
+
 from sloshtray.errors import InputError
 
 DEFAULT_MEMORY_LIMIT = 4e9  # [bytes] a laptop's comfortable share
@@ -16,10 +19,16 @@ DEFAULT_MEMORY_LIMIT = 4e9  # [bytes] a laptop's comfortable share
 _limit = DEFAULT_MEMORY_LIMIT
 
 
-def set_memory_limit(nbytes: float) -> None:
-    """The limit :func:`check_memory` enforces (``--max-memory`` sets it)."""
+@contextlib.contextmanager
+def memory_limit(nbytes: float) -> Iterator[None]:
+    """The limit :func:`check_memory` enforces within the block (``--max-memory``: one command's);
+    the previous one is back after it."""
     global _limit
-    _limit = float(nbytes)
+    previous, _limit = _limit, float(nbytes)
+    try:
+        yield
+    finally:
+        _limit = previous
 
 
 def check_memory(what: str, nbytes: float) -> None:

@@ -6,6 +6,7 @@ import pytest
 from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.model_json import write_model
 from sloshtray.sim.cli import main
+from sloshtray.sizes import check_memory
 
 
 @pytest.fixture(scope="module")
@@ -46,6 +47,7 @@ def test_an_episode_of_days_of_physics_is_refused_before_any_work(tmp_path, caps
         "--max-memory",
     )
     assert not record.exists()
+    check_memory("A library call after the command", 1e9)  # --max-memory was that command's only
 
 
 def test_a_tenth_of_a_millimetre_mesh_is_refused_before_meshing(capsys):

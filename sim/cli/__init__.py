@@ -161,9 +161,7 @@ def _run(argv: list[str], prefix: str) -> int:
         from threadpoolctl import threadpool_limits
 
         from sloshtray.files import published_together
-        from sloshtray.sizes import set_memory_limit
-
-        set_memory_limit(args.max_memory * 1e9)
+        from sloshtray.sizes import memory_limit
 
         def one_line(message, category, filename, lineno, file=None, line=None) -> None:
             print(f"{prefix}: warning: {message}", file=sys.stderr)
@@ -174,6 +172,7 @@ def _run(argv: list[str], prefix: str) -> int:
             warnings.catch_warnings(),
             threadpool_limits(limits=1, user_api="blas"),
             published_together(),
+            memory_limit(args.max_memory * 1e9),
         ):
             warnings.showwarning = one_line
             return int(args.run(args) or 0)
