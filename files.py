@@ -232,9 +232,43 @@ def _non_finite_field(value: Any, where: str = "") -> str | None:
     return None
 
 
-def write_json(path: PathLike, record: Any, *, now: bool = False) -> None:
-    """Write a JSON document atomically (``now``: see :func:`atomic_output`); a NaN or infinite
-    number in it is a SloshtrayError naming the field, never a file claiming a result it lacks."""
+def versioned(record: Mapping[str, Any], schema: str) -> dict[str, Any]:
+    """``record`` headed by its schema id (e.g. "sloshtray.plan/1") and the sloshtray version that
+    wrote it, as every JSON document and CSV header of the command line is."""
+    from sloshtray import __version__
+
+    return {"schema": schema, "sloshtray_version": __version__, **record}
+
+
+def csv_header(schema: str, fields: Mapping[str, Any]) -> str:
+    """The head of every CSV the command line writes: '# key: value' lines (JSON values) giving
+    the schema id, the version (:func:`versioned`) and ``fields`` (e.g. the units), before the
+    column names. :func:`read_csv_header` reads them back; a file without them has none."""
+    return "".join(
+        f"# {key}: {json.dumps(value)}\n" for key, value in versioned(fields, schema).items()
+    )
+
+
+def read_csv_header(lines: list[str]) -> dict[str, Any]:
+    """The '# key: value' lines of a CSV head (:func:`csv_header`) as a dict ({} without them)."""
+    header = {}
+    for line in lines:
+        if line.startswith("# ") and ": " in line:
+            key, value = line[2:].split(": ", 1)
+            try:
+                header[key] = json.loads(value)
+            except json.JSONDecodeError:
+                header[key] = value
+    return header
+
+
+def write_json(
+    path: PathLike, record: Mapping[str, Any], *, schema: str, now: bool = False
+) -> None:
+    """Write a JSON document atomically, headed by ``schema`` and the version (:func:`versioned`;
+    ``now``: see :func:`atomic_output`); a NaN or infinite number in it is a SloshtrayError naming
+    the field, never a file claiming a result it lacks."""
+    record = versioned(record, schema)
     found = _non_finite_field(record)
     if found is not None:
         raise SloshtrayError(

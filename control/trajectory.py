@@ -20,11 +20,12 @@ import numpy as np
 
 from sloshtray.control.large_pitch import compensated_origin, lateral_specific_force, lift
 from sloshtray.errors import InputError
-from sloshtray.files import atomic_output
+from sloshtray.files import atomic_output, csv_header
 from sloshtray.identification.pendulum_model import DEFAULT_GRAVITY
 
 CSV_COLUMNS = ("t", "x_P", "xd_P", "xdd_P", "phi", "phid", "phidd", "x_O", "z_O")
 """The columns ``read_csv`` needs (``write_csv`` writes them, with the pendulum angles phi_i)."""
+CSV_SCHEMA = "sloshtray.trajectory/1"  # the first of the csv_header lines write_csv writes
 _UNIFORM_STEP = (
     1e-6  # relative deviation of a time step from the mean beyond which t is not uniform
 )
@@ -99,7 +100,9 @@ class Trajectory:
         header = list(CSV_COLUMNS[:7]) + [f"phi_{i + 1}" for i in range(n)] + list(CSV_COLUMNS[7:])
         columns = [self.t, self.x_P, self.xd_P, self.xdd_P, self.phi, self.phid, self.phidd]
         table = np.column_stack([*columns, self.angles, self.x_O, self._lift()[0]])
+        units = {"t": "s", "x_P, x_O, z_O": "m", "phi, phi_i": "rad", "derivatives": "per s"}
         with atomic_output(path) as handle:
+            handle.write(csv_header(CSV_SCHEMA, {"units": units}))
             np.savetxt(
                 handle, table, delimiter=",", header=",".join(header), comments="", fmt="%.12g"
             )
@@ -110,6 +113,7 @@ def _csv_table(path: str | os.PathLike[str]) -> tuple[list[str], np.ndarray]:
     try:
         with open(path, encoding="utf-8") as handle:
             lines = [line for line in handle.read().splitlines() if line.strip()]
+        lines = [line for line in lines if not line.startswith("#")]  # the csv_header
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(f"The trajectory file {str(path)!r} cannot be read ({exc}).") from None
     if len(lines) < 3:

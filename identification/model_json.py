@@ -80,7 +80,7 @@ def model_from_dict(record: Any, subject: str = "The model JSON") -> PendulumMod
 
 def write_model(model: PendulumModel, path: str | os.PathLike[str], *, now: bool = False) -> None:
     """Write the model JSON atomically (``now``: see :func:`sloshtray.files.atomic_output`)."""
-    write_json(path, model_to_dict(model), now=now)
+    write_json(path, model_to_dict(model), schema=SCHEMA, now=now)
 
 
 def read_model(path: str | os.PathLike[str]) -> PendulumModel:

@@ -5,6 +5,8 @@ import json
 import numpy as np
 import pytest
 
+import sloshtray
+from sloshtray.files import read_csv_header
 from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.model_json import write_model
 from sloshtray.sim import cli
@@ -29,11 +31,16 @@ def test_plan_writes_csv_json_and_plot(main, model_file, tmp_path, capsys):
     )
     assert code == 0
     assert "tray length L_T   43." in capsys.readouterr().out
-    header = out.read_text().splitlines()[0].split(",")
+    lines = out.read_text().splitlines()
+    head = read_csv_header(lines)
+    assert head["schema"] == "sloshtray.trajectory/1" and head["units"]["phi, phi_i"] == "rad"
+    assert head["sloshtray_version"] == sloshtray.__version__
+    body = [line for line in lines if not line.startswith("#")]
     names = ["t", "x_P", "xd_P", "xdd_P", "phi", "phid", "phidd", "phi_1", "phi_2", "phi_3"]
-    assert header == [*names, "x_O", "z_O"]
-    table = np.loadtxt(out, delimiter=",", skiprows=1)
+    assert body[0].split(",") == [*names, "x_O", "z_O"]
+    table = np.loadtxt(body[1:], delimiter=",")
     record = json.loads(summary.read_text())
+    assert record["schema"] == "sloshtray.plan/1"
     assert table[-1, 1] == pytest.approx(record["pivot_distance"]) and table[-1, 0] > 1.6
     assert table[-1, -2:] == pytest.approx([0.45, 0.0], abs=1e-11)  # the container at rest
     for key in (
@@ -56,8 +63,10 @@ def test_plan_writes_csv_json_and_plot(main, model_file, tmp_path, capsys):
 def test_compare_and_fastest(main, model_file, tmp_path, capsys):
     summary = tmp_path / "all.json"
     assert main(["plan", str(model_file), "--compare", "--json", str(summary)]) == 0
-    records = json.loads(summary.read_text())
-    assert [r["method"] for r in records] == [
+    document = json.loads(summary.read_text())
+    assert document["schema"] == "sloshtray.plan-comparison/1"
+    assert document["sloshtray_version"] == sloshtray.__version__
+    assert [r["method"] for r in document["plans"]] == [
         "tray",
         "tray-robust",
         "tray-untuned",

@@ -238,7 +238,10 @@ def test_plan_command_with_a_task(tmp_path, capsys):
     assert cli.main([*base, "--task", "martini", "--out", str(out), "--json", str(record)]) == 0
     summary = json.loads(record.read_text())
     assert summary["task"] == "martini" and summary["turn"] == pytest.approx(1.5708)
-    table = np.loadtxt(out, delimiter=",", skiprows=1)
+    lines = out.read_text().splitlines()
+    assert lines[0] == '# schema: "sloshtray.task-trajectory/1"'
+    table = np.loadtxt([line for line in lines if not line.startswith("#")][1:], delimiter=",")
+    assert summary["schema"] == "sloshtray.task-plan/1"
     assert np.allclose(table[-1, 1:4], [0.30, 0.225, 0.30], atol=1e-9)
     assert "deviation" in capsys.readouterr().out
     bad = tmp_path / "bad.json"

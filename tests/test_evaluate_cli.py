@@ -11,6 +11,7 @@ import re
 import numpy as np
 import pytest
 
+import sloshtray
 from sloshtray.control.sensitivity import with_frequency_error
 from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.model_json import write_model
@@ -53,10 +54,27 @@ def test_evaluate_on_the_plans_own_model_reports_what_plan_reported(files, capsy
         assert figures["pivot_height"] == pytest.approx(0.234 if method == "tray" else 0.0)
 
 
+def test_files_carry_schema_and_version_and_older_files_without_them_are_read(files, capsys):
+    figures = _evaluate(files, files / "tray.csv", "cylinder.json", capsys)
+    assert figures["schema"] == "sloshtray.evaluation/1"
+    assert figures["sloshtray_version"] == sloshtray.__version__
+    model = json.loads((files / "cylinder.json").read_text())
+    assert model["schema"] == "sloshtray.pendulum-model/1"
+    assert model["sloshtray_version"] == sloshtray.__version__
+    # As older versions wrote them: a model JSON without the version, a CSV without its head.
+    del model["sloshtray_version"]
+    (files / "older.json").write_text(json.dumps(model))
+    lines = (files / "tray.csv").read_text().splitlines()
+    (files / "older.csv").write_text("\n".join(line for line in lines if line[0] != "#") + "\n")
+    older = _evaluate(files, files / "older.csv", "older.json", capsys)
+    assert older["residual_rad"] == figures["residual_rad"]
+
+
 def test_evaluate_on_another_model_matches_the_free_oscillator_residual(files, capsys):
     off = with_frequency_error(cylinder_model(0.04, 0.05, 3), 0.03)
     figures = _evaluate(files, files / "upright.csv", "off.json", capsys)
-    table = np.loadtxt(files / "upright.csv", delimiter=",", skiprows=1)
+    lines = (files / "upright.csv").read_text().splitlines()
+    table = np.loadtxt([line for line in lines if not line.startswith("#")][1:], delimiter=",")
     t, acceleration = table[:, 0], table[:, 3]
     pendulum, omega = off.pendulums[0], off.natural_frequencies[0]
     integrand = acceleration * np.exp(-1j * omega * t)
@@ -72,7 +90,8 @@ def test_evaluate_on_another_model_matches_the_free_oscillator_residual(files, c
 
 
 def _broken(files, tmp_path, edit) -> str:
-    lines = (files / "tray.csv").read_text().splitlines()
+    # Without the '# key: value' head, as older versions wrote it: still read.
+    lines = [line for line in (files / "tray.csv").read_text().splitlines() if line[0] != "#"]
     path = tmp_path / "broken.csv"
     path.write_text("\n".join(edit(lines)) + "\n")
     return str(path)

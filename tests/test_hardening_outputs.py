@@ -5,6 +5,7 @@ Real files throughout: a 64 KiB tmpfs as a full disk where the machine lets us m
 """
 
 import contextlib
+import json
 import os
 import stat
 import subprocess
@@ -99,16 +100,18 @@ def test_a_symlink_is_followed(tmp_path):
     target.write_text("old")
     link = tmp_path / "link.json"
     link.symlink_to(target)
-    write_json(link, {"a": 1})
+    write_json(link, {"a": 1}, schema="test/1")
     assert link.is_symlink() and os.readlink(link) == str(target)
-    assert target.read_text() == '{\n  "a": 1\n}\n'
+    assert json.loads(target.read_text())["a"] == 1
 
 
 def test_nan_in_a_json_result_is_refused_naming_the_field(tmp_path):
     from sloshtray.errors import SloshtrayError
 
     with pytest.raises(SloshtrayError, match=r"'traces\[1\]\.peak'"):
-        write_json(tmp_path / "r.json", {"traces": [{"peak": 1.0}, {"peak": float("nan")}]})
+        write_json(
+            tmp_path / "r.json", {"traces": [{"peak": 1.0}, {"peak": float("nan")}]}, schema="t/1"
+        )
     assert os.listdir(tmp_path) == []
 
 

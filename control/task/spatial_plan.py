@@ -44,7 +44,7 @@ from sloshtray.defaults import (
     TRAY_MASS,
 )
 from sloshtray.errors import InputError
-from sloshtray.files import atomic_output
+from sloshtray.files import atomic_output, csv_header
 from sloshtray.identification.pendulum_model import PendulumModel
 
 SPATIAL_METHODS = ("tray", "tray-untuned", "upright")
@@ -106,7 +106,9 @@ class SpatialTrajectory:
         table = np.column_stack(
             [self.t, self.origin[0], self.tilt[0], self.yaw, self.angles.reshape(self.t.size, -1)]
         )
+        units = {"t": "s", "x_O, y_O, z_O": "m", "phi_x, phi_y, yaw, phi_i_x, phi_i_y": "rad"}
         with atomic_output(path) as handle:
+            handle.write(csv_header("sloshtray.task-trajectory/1", {"units": units}))
             np.savetxt(
                 handle, table, delimiter=",", header=",".join(header), comments="", fmt="%.12g"
             )

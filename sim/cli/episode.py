@@ -256,7 +256,7 @@ def run(args: argparse.Namespace) -> int:
         + " rad"
     )
     if args.json:
-        write_json(args.json, record)
+        write_json(args.json, record, schema="sloshtray.episode/1")
     if args.rrd:
         print(f"recording written to {args.rrd}", file=sys.stderr)
     return _checked(record, args.max_tracking_error, robot.label)

@@ -120,5 +120,5 @@ def run(args: argparse.Namespace) -> int:
             "pivot_height": trajectory.pivot_height,
             **{k: np.asarray(v).tolist() if v is not None else None for k, v in figures.items()},
         }
-        write_json(args.json, record)
+        write_json(args.json, record, schema="sloshtray.evaluation/1")
     return 0

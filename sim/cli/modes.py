@@ -92,5 +92,5 @@ def run(args: argparse.Namespace) -> int:
             "mesh_size": args.mesh_size or default_mesh_size(container, MESH_KIND[kind]),
             "modes": [mode_record(mode) for mode in modes],
         }
-        write_json(args.json, document)
+        write_json(args.json, document, schema="sloshtray.modes/1")
     return 0

@@ -192,6 +192,9 @@ def run(args: argparse.Namespace) -> int:
     if args.out:
         main.trajectory.write_csv(args.out)
     if args.json:
-        record = [p.to_record() for p in plans] if args.compare else main.to_record()
-        write_json(args.json, record)
+        if args.compare:
+            record = {"plans": [p.to_record() for p in plans]}
+            write_json(args.json, record, schema="sloshtray.plan-comparison/1")
+        else:
+            write_json(args.json, main.to_record(), schema="sloshtray.plan/1")
     return 0

@@ -259,13 +259,12 @@ def run(args: argparse.Namespace) -> int:
     if batch:
         print(table)
     document = {
-        "schema": SCHEMA,
         "model": model_record(setup),
         "traces": [c.record() | {"sensitivity": s} for _, c, s in results],
         "summary": rows,
     }
     if args.json:
-        write_json(args.json, document)
+        write_json(args.json, document, schema=SCHEMA)
     if args.plot:
         if batch:
             folder = Path(args.plot)

@@ -20,7 +20,7 @@ from typing import Any
 from sloshtray import defaults
 from sloshtray.defaults import METHODS
 from sloshtray.errors import InputError
-from sloshtray.files import atomic_output, check_outputs, check_plot_path, write_json
+from sloshtray.files import atomic_output, check_outputs, check_plot_path, csv_header, write_json
 
 NAME = "robustness"
 HELP = "sensitivity curves: residual slosh against frequency and fill error, per method"
@@ -185,6 +185,8 @@ def _csv_text(record: dict[str, Any]) -> str:
     """One row per (kind, error, method, damping)."""
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
+    units = {"error": "relative (kind frequency) or mm (kind fill_mm)", "residual": "mm"}
+    out.write(csv_header("sloshtray.robustness-table/1", {"units": units}))
     writer.writerow(["kind", "error", "method", "damping", "residual_elevation_mm"])
     for method, entry in record["methods"].items():
         for kind, errors in (
@@ -213,5 +215,5 @@ def run(args: argparse.Namespace) -> int:
         with atomic_output(args.csv) as handle:
             handle.write(_csv_text(record))
     if args.json:
-        write_json(args.json, record)
+        write_json(args.json, record, schema="sloshtray.robustness/1")
     return 0

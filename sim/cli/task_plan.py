@@ -92,5 +92,5 @@ def run_task_plan(args: argparse.Namespace, model: PendulumModel, task: Task, op
     if args.out:
         plan.trajectory.write_csv(args.out)
     if args.json:
-        write_json(args.json, plan.summary)
+        write_json(args.json, plan.summary, schema="sloshtray.task-plan/1")
     return 0

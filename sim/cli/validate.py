@@ -91,7 +91,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"{label:<30} {text}")
     title = f"{container.name}: {args.method}, {args.distance:g} m in {plan.duration:g} s"
     if args.json:
-        write_json(args.json, record)
+        write_json(args.json, record, schema="sloshtray.validation/1")
     if args.plot:
         plot_validation(args.plot, result.fe, result.pendulum, plan.trajectory.duration, title)
     if args.snapshots:

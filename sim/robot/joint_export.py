@@ -31,7 +31,7 @@ import numpy as np
 
 from sloshtray import __version__
 from sloshtray.errors import InputError
-from sloshtray.files import atomic_output, write_json
+from sloshtray.files import atomic_output, csv_header, read_csv_header, write_json
 from sloshtray.sim.robot.description import RobotDescription
 
 SCHEMA = "sloshtray.joint_trajectory/1"
@@ -146,8 +146,6 @@ def check_export_path(path: str | os.PathLike[str], robot: RobotDescription) -> 
 
 def _header(export: JointExport, limits: dict[str, float]) -> dict[str, Any]:
     return {
-        "schema": SCHEMA,
-        "sloshtray_version": __version__,
         "robot": export.robot_name,
         "frame": "robot base (MuJoCo world)",
         "joints": list(export.joints),
@@ -164,8 +162,7 @@ def _header(export: JointExport, limits: dict[str, float]) -> dict[str, Any]:
 def csv_text(export: JointExport, limits: dict[str, float]) -> str:
     """CSV: '# key: value' header lines (JSON values), then t_s and q/qd/qdd per joint."""
     buffer = io.StringIO()
-    for key, value in _header(export, limits).items():
-        buffer.write(f"# {key}: {json.dumps(value)}\n")
+    buffer.write(csv_header(SCHEMA, _header(export, limits)))
     writer = csv.writer(buffer, lineterminator="\n")
     columns = ["t_s"]
     for kind, unit in (("q", "rad"), ("qd", "rad_s"), ("qdd", "rad_s2")):
@@ -236,7 +233,7 @@ def write_export(
     limits = check_playable(export, robot)
     suffix = os.path.splitext(os.fspath(path))[1].lower()
     if suffix == ".json":
-        write_json(path, json_document(export, limits))
+        write_json(path, json_document(export, limits), schema=SCHEMA)
         return limits
     text = csv_text(export, limits) if suffix == ".csv" else urscript_text(export)
     with atomic_output(path) as handle:
@@ -266,13 +263,9 @@ def read_export(path: str | os.PathLike[str]) -> JointExport:
         qdd = np.array([p["accelerations"] for p in points])
         header = document
     else:
-        header, rows = {}, []
         lines = text.splitlines()
         body = [line for line in lines if not line.startswith("#")]
-        for line in lines:
-            if line.startswith("# "):
-                key, value = line[2:].split(": ", 1)
-                header[key] = json.loads(value)
+        header = read_csv_header(lines)
         rows = np.array([[float(v) for v in row] for row in csv.reader(body[1:])])
         n = len(header["joints"])
         t, q, qd, qdd = (
