@@ -16,6 +16,7 @@ import numpy as np
 
 from sloshtray.control.pendulum_response import pendulum_response
 from sloshtray.control.slosh_measures import amplitude, first_mode_period, peak_and_residual
+from sloshtray.control.task.sampled_motion import second_difference
 from sloshtray.identification.pendulum_model import PendulumModel
 from sloshtray.records import record_of
 
@@ -69,15 +70,6 @@ class EpisodeTraces:
     def pitch_acceleration(self) -> np.ndarray:
         """φ̈ [rad/s²] about the pitch axis."""
         return second_difference(self.pitch, self.t)
-
-
-def second_difference(values: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """d²/dt² of uniformly sampled values: (v_{k+1} − 2v_k + v_{k−1})/h², ends copied from neighbours."""
-    h = float(t[1] - t[0])
-    result = np.empty_like(values)
-    result[1:-1] = (values[2:] - 2 * values[1:-1] + values[:-2]) / h**2
-    result[0], result[-1] = result[1], result[-2]
-    return result
 
 
 @dataclass(frozen=True)

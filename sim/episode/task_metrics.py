@@ -4,7 +4,7 @@ For an axisymmetric container the m = 1 sloshing field has two components, along
 and y axes. MuJoCo's pendulums swing on two hinges: about y (φ_i of the x axis, the paper's sign) and
 about x (minus φ_i of the y axis, whose tilt is about −x); they turn with the container's yaw, the
 liquid (and a point mass on two hinges) does not, so the swing is measured in the tilt frame R_t of
-R = R_t Rz(ψ) (:func:`tilt_frames`). Each axis is driven by its component of the specific force
+R = R_t Rz(ψ) (:func:`~sloshtray.control.task.sampled_motion.tilt_frames`). Each axis is driven by its component of the specific force
 f' = R_tᵀ (a_O + g e_z); the pendulum amplitude is
 that of the spherical pendulum, √(Σ_axes φ_i² + (φ̇_i/ω_i)²), and the wall elevation is the largest
 over the perimeter, hypot(Δη_x, Δη_y). Windows and measures as for the straight line
@@ -17,18 +17,15 @@ from typing import Any
 
 import numpy as np
 
-from sloshtray.control.pendulum_response import pendulum_response
 from sloshtray.control.slosh_measures import (
     amplitude,
     first_mode_period,
     nrmse,
     peak_and_residual,
 )
+from sloshtray.control.task import sampled_motion
 from sloshtray.identification.pendulum_model import PendulumModel
-from sloshtray.sim.episode.metrics import (
-    EpisodeTraces,
-    second_difference,
-)
+from sloshtray.sim.episode.metrics import EpisodeTraces
 
 
 class TaskMetrics(dict):
@@ -39,43 +36,11 @@ class TaskMetrics(dict):
         return dict(self)
 
 
-def tilt_frames(rotation: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The tilt R_t (T, 3, 3) and the yaw ψ (T,) [rad] of container frames R = R_t Rz(ψ).
-
-    R_t is the smallest rotation taking e_z to the glass axis a = R e_z (Rodrigues about e_z × a, as
-    the planner tilts): R_t = I + [v]× + [v]×²/(1 + a_z), v = e_z × a.
-    """
-    a = rotation[:, :, 2]
-    v = np.column_stack([-a[:, 1], a[:, 0], np.zeros(len(a))])
-    skew = np.zeros_like(rotation)
-    skew[:, 0, 2], skew[:, 1, 2] = v[:, 1], -v[:, 0]
-    skew[:, 2, 0], skew[:, 2, 1] = -v[:, 1], v[:, 0]
-    tilt = np.eye(3) + skew + skew @ skew / (1.0 + a[:, 2])[:, None, None]
-    yawed = np.einsum("tji,tjk->tik", tilt, rotation)
-    return tilt, np.arctan2(yawed[:, 1, 0], yawed[:, 0, 0])
-
-
 def specific_force(traces: EpisodeTraces, g: float) -> np.ndarray:
     """f' (T, 3) [m/s²] in the tilt frame, from MuJoCo's container motion (second differences)."""
-    acceleration = second_difference(traces.container_position, traces.t)
-    acceleration[:, 2] += g
-    tilt, _ = tilt_frames(traces.container_rotation)
-    return np.einsum("tji,tj->ti", tilt, acceleration)
-
-
-def angular_acceleration(traces: EpisodeTraces) -> np.ndarray:
-    """Ω̇ (T, 3) [rad/s²] of the tilt frame, in it: the body rate vee(R_tᵀ Ṙ_t), differentiated."""
-    R, _ = tilt_frames(traces.container_rotation)
-    rate = np.gradient(R, traces.t, axis=0)
-    skew = np.einsum("tji,tjk->tik", R, rate)
-    omega = 0.5 * np.column_stack(
-        [
-            skew[:, 2, 1] - skew[:, 1, 2],
-            skew[:, 0, 2] - skew[:, 2, 0],
-            skew[:, 1, 0] - skew[:, 0, 1],
-        ]
+    return sampled_motion.specific_force(
+        traces.t, traces.container_position, traces.container_rotation, g
     )
-    return np.gradient(omega, traces.t, axis=0)
 
 
 def axis_states(traces: EpisodeTraces) -> tuple[np.ndarray, np.ndarray]:
@@ -85,7 +50,7 @@ def axis_states(traces: EpisodeTraces) -> tuple[np.ndarray, np.ndarray]:
     horizontal vector, turned by Rz(ψ) into the tilt frame, which does not yaw: the frame the linear
     model holds in, since the liquid does not follow a turn about the glass axis.
     """
-    _, yaw = tilt_frames(traces.container_rotation)
+    _, yaw = sampled_motion.tilt_frames(traces.container_rotation)
     c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
     along_x, along_y = traces.pendulum_angles, -traces.lateral_angles
     angles = np.stack([c * along_x - s * along_y, s * along_x + c * along_y], axis=-1)
@@ -107,7 +72,7 @@ def container_elevations(model: PendulumModel, traces: EpisodeTraces) -> np.ndar
     """:func:`axis_elevations` (T, P, 2) [m] turned back into the container's (yawed) x and y axes,
     the frame of MuJoCo's hinges and of the glass body (the m = 1 field's pair turns as a vector)."""
     elevations = axis_elevations(model, traces)
-    _, yaw = tilt_frames(traces.container_rotation)
+    _, yaw = sampled_motion.tilt_frames(traces.container_rotation)
     c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
     x, y = elevations[..., 0], elevations[..., 1]
     return np.stack([c * x + s * y, -s * x + c * y], axis=-1)
@@ -131,21 +96,13 @@ def task_record(
     peak, residual = peak_and_residual(traces.t, swing, duration, period)
     eta = np.hypot(*np.moveaxis(axis_elevations(model, traces), -1, 0)).max(axis=1)
     peak_eta, residual_eta = peak_and_residual(traces.t, eta, duration, period)
-    force, spin = specific_force(traces, model.g), angular_acceleration(traces)
-    pitch_acceleration = (spin[:, 1], -spin[:, 0])
-    linear = np.stack(
-        [
-            pendulum_response(
-                model,
-                traces.t,
-                force[:, a],
-                pitch_acceleration[a],
-                damping_ratios=damping_ratios,
-                initial=np.column_stack([angles[0, :, a], rates[0, :, a]]),
-            )[0]
-            for a in range(2)
-        ],
-        axis=-1,
+    linear, _, _ = sampled_motion.sampled_response(
+        model,
+        traces.t,
+        traces.container_position,
+        traces.container_rotation,
+        damping_ratios,
+        initial=np.stack([angles[0], rates[0]], axis=1),
     )
     axis = traces.container_rotation[:, :, 2]
     return TaskMetrics(

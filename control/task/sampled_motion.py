@@ -1,0 +1,99 @@
+"""The linear model under a sampled container motion in 3-D: both axes in the frame that does not yaw.
+
+A container pose R(t), O(t) (rotation container-to-world, origin) splits into R = R_t Rz(ψ): the tilt
+R_t, the smallest rotation taking e_z to the glass axis a = R e_z (Rodrigues about e_z × a, as the
+planner tilts), and a yaw ψ about the glass axis, which an axisymmetric container's liquid does not
+follow. In the tilt frame each horizontal axis is the straight line's linear model (8c), driven by its
+component of the specific force f' = R_tᵀ (Ö + g e_z) and by the tilt frame's angular acceleration
+(about y for the x axis, about −x for the y axis). Used for an episode's traces (MuJoCo's motion) and
+for any sampled trajectory (the AntiSloshing paths with their own timing).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+from sloshtray.control.pendulum_response import pendulum_response
+from sloshtray.identification.pendulum_model import PendulumModel
+
+
+def second_difference(values: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """d²/dt² of uniformly sampled values: (v_{k+1} − 2v_k + v_{k−1})/h², ends copied from neighbours."""
+    h = float(t[1] - t[0])
+    result = np.empty_like(values)
+    result[1:-1] = (values[2:] - 2 * values[1:-1] + values[:-2]) / h**2
+    result[0], result[-1] = result[1], result[-2]
+    return result
+
+
+def tilt_frames(rotation: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The tilt R_t (T, 3, 3) and the yaw ψ (T,) [rad] of container frames R = R_t Rz(ψ) (T, 3, 3).
+
+    R_t = I + [v]× + [v]×²/(1 + a_z), v = e_z × a, a = R e_z.
+    """
+    a = rotation[:, :, 2]
+    v = np.column_stack([-a[:, 1], a[:, 0], np.zeros(len(a))])
+    skew = np.zeros_like(rotation)
+    skew[:, 0, 2], skew[:, 1, 2] = v[:, 1], -v[:, 0]
+    skew[:, 2, 0], skew[:, 2, 1] = -v[:, 1], v[:, 0]
+    tilt = np.eye(3) + skew + skew @ skew / (1.0 + a[:, 2])[:, None, None]
+    yawed = np.einsum("tji,tjk->tik", tilt, rotation)
+    return tilt, np.arctan2(yawed[:, 1, 0], yawed[:, 0, 0])
+
+
+def specific_force(
+    t: np.ndarray, positions: np.ndarray, rotations: np.ndarray, g: float
+) -> np.ndarray:
+    """f' (T, 3) [m/s²] in the tilt frame, from sampled positions (second differences)."""
+    acceleration = second_difference(positions, t)
+    acceleration[:, 2] += g
+    tilt, _ = tilt_frames(rotations)
+    return np.einsum("tji,tj->ti", tilt, acceleration)
+
+
+def tilt_angular_acceleration(t: np.ndarray, rotations: np.ndarray) -> np.ndarray:
+    """Ω̇ (T, 3) [rad/s²] of the tilt frame, in it: the body rate vee(R_tᵀ Ṙ_t), differentiated."""
+    tilt, _ = tilt_frames(rotations)
+    rate = np.gradient(tilt, t, axis=0)
+    skew = np.einsum("tji,tjk->tik", tilt, rate)
+    omega = 0.5 * np.column_stack(
+        [
+            skew[:, 2, 1] - skew[:, 1, 2],
+            skew[:, 0, 2] - skew[:, 2, 0],
+            skew[:, 1, 0] - skew[:, 0, 1],
+        ]
+    )
+    return np.gradient(omega, t, axis=0)
+
+
+def sampled_response(
+    model: PendulumModel,
+    t: npt.ArrayLike,
+    positions: npt.ArrayLike,
+    rotations: npt.ArrayLike,
+    damping_ratios: npt.ArrayLike | None = None,
+    initial: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The pendulums of both axes (angles and rates (T, N, 2), tilt frame) under the sampled motion
+    (uniform t (T,), positions (T, 3), rotations (T, 3, 3)), from rest or ``initial`` (N, 2, 2): rows
+    [φ, φ̇] per pendulum and axis; and f' (T, 3)."""
+    t = np.asarray(t, dtype=float)
+    positions, rotations = np.asarray(positions, float), np.asarray(rotations, float)
+    force = specific_force(t, positions, rotations, model.g)
+    spin = tilt_angular_acceleration(t, rotations)
+    pitch_acceleration = (spin[:, 1], -spin[:, 0])
+    responses = [
+        pendulum_response(
+            model,
+            t,
+            force[:, a],
+            pitch_acceleration[a],
+            damping_ratios=damping_ratios,
+            initial=None if initial is None else initial[:, :, a],
+        )
+        for a in range(2)
+    ]
+    angles = np.stack([r[0] for r in responses], axis=-1)
+    rates = np.stack([r[1] for r in responses], axis=-1)
+    return angles, rates, force
