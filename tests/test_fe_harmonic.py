@@ -88,7 +88,7 @@ def test_cylinder_transfer_functions_match_the_analytic_pendulum_series(cylinder
 
 def test_axisymmetric_and_3d_agree_on_the_martini_glass(martini):
     axisymmetric = build_fe_model(martini)
-    volume = build_fe_model(martini, "3d", mesh_size=0.006)
+    volume = build_fe_model(martini, "3d", mesh_size=0.005)  # graded: 5 mm on the surface
     f_axi = [m.frequency_hz for m in model_modes(axisymmetric, 3)]
     f_3d = [m.frequency_hz for m in model_modes(volume, 30) if m.excitable][:3]
     assert np.allclose(f_3d, f_axi, rtol=5e-3, atol=0)

@@ -9,6 +9,7 @@ from sloshtray.identification import analytic
 from sloshtray.identification.fe.harmonic_response import harmonic_response
 from sloshtray.identification.fe.model import FEModel, build_fe_model
 from sloshtray.identification.fe.sloshing_modes import model_modes
+from sloshtray.identification.fe.sparse_modes import SparseModalBasis
 from sloshtray.identification.fe.volume import VolumeDiscretisation
 from sloshtray.identification.geometry.container import load_container
 
@@ -24,7 +25,7 @@ def excited(fe: FEModel, count: int):
 def test_box_modes_along_x_match_the_rectangular_tank(preset):
     box = load_container(preset)
     length, depth = box.free_surface_size[0], box.fill_height
-    fe = build_fe_model(box, "3d")
+    fe = build_fe_model(box, "3d", mesh_size=0.0075)  # 2.5 x the default: a small graded mesh
     assert fe.half
     modes = excited(fe, 20)[:2]
     omega = np.array([mode.omega for mode in modes])
@@ -34,11 +35,23 @@ def test_box_modes_along_x_match_the_rectangular_tank(preset):
     assert np.abs(masses / exact_masses - 1).max() < 1e-2
 
 
-def test_cylinder_first_three_antisymmetric_modes_in_3d():
-    fe = build_fe_model(load_container("cylinder"), "3d")
-    omega = np.array([mode.omega for mode in excited(fe, 40)[:3]])
-    assert np.abs(omega / analytic.cylinder_frequencies(0.04, 0.05, 3) - 1).max() < 1e-2
-    assert fe.volume == pytest.approx(np.pi * 0.04**2 * 0.05, rel=1e-4)
+def bessel_errors(fe: FEModel, count: int) -> np.ndarray:
+    """Relative errors of the excitable FE frequencies nearest the ``count`` lowest m = 1 Bessel ones."""
+    exact = analytic.cylinder_frequencies(0.04, 0.05, count)
+    omega = np.array([mode.omega for mode in excited(fe, 30)])
+    nearest = omega[np.argmin(np.abs(omega[:, None] / exact - 1), axis=0)]
+    return nearest / exact - 1
+
+
+def test_cylinder_3d_frequencies_converge_to_bessel_on_graded_meshes():
+    # Graded meshes (the size grows with depth, scaled as a whole) at 5x and 2.5x the default size:
+    # halving the size divides the errors of the first two m = 1 modes by more than 4 (order > 2).
+    cylinder = load_container("cylinder")
+    coarse, fine = (build_fe_model(cylinder, "3d", mesh_size=size) for size in (0.012, 0.006))
+    e_coarse, e_fine = np.abs(bessel_errors(coarse, 2)), np.abs(bessel_errors(fine, 2))
+    assert np.all(e_fine < [3e-4, 3e-3])
+    assert np.all(e_coarse / e_fine > 4)
+    assert fine.volume == pytest.approx(np.pi * 0.04**2 * 0.05, rel=1e-4)
 
 
 def tensor_box(half: bool) -> FEModel:
@@ -68,8 +81,25 @@ def test_half_model_mesh_must_be_the_upper_half():
 def test_coarse_curved_elements_are_integrated():
     # 30 mm elements on the Martini bowl are strongly curved (scikit-fem's own inverse map fails on them).
     martini = load_container("martini")
-    fe = build_fe_model(martini, "3d", mesh_size=0.03)
-    assert fe.volume == pytest.approx(martini.volume, rel=1e-3)
+    fe = build_fe_model(martini, "3d", mesh_size=0.03)  # graded: up to 4x coarser below
+    assert fe.volume == pytest.approx(martini.volume, rel=2e-3)
     fundamental = model_modes(build_fe_model(martini, mesh_size=0.004), 1)[0].omega
     assert excited(fe, 5)[0].omega == pytest.approx(fundamental, rel=1e-3)
     assert harmonic_response(fe, [1.0], 0.0).eta_sway.shape == (1, 2)
+
+
+def test_sparse_lanczos_modes_match_the_dense_condensation():
+    # The route of large free surfaces (shift-invert Lanczos), forced on a small mesh: the same modes,
+    # modal loads and static response as the exact condensation; the mode-acceleration sum truncated.
+    fe = build_fe_model(load_container("cylinder"), "3d", mesh_size=0.012)
+    dense = fe.condensation
+    sparse = SparseModalBasis.of(fe.K, fe.M_s, fe.surface_dofs, 12)
+    assert np.count_nonzero(sparse.zero_modes) == np.count_nonzero(dense.zero_modes) == 1
+    assert np.allclose(sparse.eigenvalues[1:13], dense.eigenvalues[1:13], rtol=1e-10, atol=0)
+    walls = np.column_stack([fe.force_x, fe.torque_y(-0.05)])
+    loads = [basis.modal_loads(walls)[1:13] for basis in (sparse, dense)]
+    assert np.allclose(np.abs(loads[0]), np.abs(loads[1]), rtol=1e-8, atol=1e-12)
+    mu = np.array([0.0, 0.5 * dense.eigenvalues[1]])  # 12 modes: 3e-4 off below the first
+    a, b = sparse.transfer(walls, walls, mu), dense.transfer(walls, walls, mu)
+    assert np.allclose(a[0], b[0], rtol=1e-10, atol=0)
+    assert np.allclose(a, b, rtol=1e-3, atol=0)

@@ -23,7 +23,7 @@ def test_cone45_pendulum_length_is_the_depth_and_sway_excites_one_mode_only():
 
 def test_box_in_3d_matches_the_rectangular_tank_solution():
     box = load_container("box")
-    result = identify("box")  # a box has no axisymmetric model: 3-D by default
+    result = identify("box", mesh_size=0.005)  # no axisymmetric model: 3-D by default
     assert result.model.identification["fe"]["model"] == "3d"
     length, depth = box.free_surface_size[0], box.fill_height
     masses = analytic.box_pendulum_masses(length, depth, 2, box.liquid_mass)

@@ -64,11 +64,12 @@ def test_meridian_volume_converges_on_the_curved_martini_wall():
 def test_volume_mesh_converges_for_the_cylinder():
     c = load_container("cylinder")
     errors = []
-    for size in (0.016, 0.008):
-        errors.append(abs(volume.assemble(tet_basis(volume_mesh(c, size))) / c.volume - 1))
+    for size in (0.016, 0.008):  # uniform meshes (grading 0)
+        mesh = volume_mesh(c, size, grading=0.0)
+        errors.append(abs(volume.assemble(tet_basis(mesh)) / c.volume - 1))
     assert errors[1] < 2e-6
     assert errors[0] / errors[1] > 2**3  # P2 geometry: about h⁴
-    half = volume.assemble(tet_basis(volume_mesh(c, 0.008, half=True)))
+    half = volume.assemble(tet_basis(volume_mesh(c, 0.008, half=True, grading=0.0)))
     assert 2 * half == pytest.approx(c.volume, rel=2e-6)
 
 
@@ -139,7 +140,10 @@ def test_no_inverted_elements_on_the_curved_martini(size, half):
 def test_meshing_is_deterministic_and_leaves_gmsh_as_found():
     c = load_container("wineglass")
     a, b = volume_mesh(c, 0.012), volume_mesh(c, 0.012)
-    assert np.array_equal(a.doflocs, b.doflocs) and np.array_equal(a.t, b.t)
+    # the same elements; gmsh's graded high-order placement varies in the last bit (~1e-16 m)
+    assert np.array_equal(a.t, b.t) and np.allclose(a.doflocs, b.doflocs, rtol=0, atol=1e-15)
+    uniform = volume_mesh(c, 0.012, grading=0.0)
+    assert np.array_equal(uniform.doflocs, volume_mesh(c, 0.012, grading=0.0).doflocs)
     assert not gmsh.isInitialized()
     gmsh.initialize(readConfigFiles=False, interruptible=False)
     try:

@@ -19,10 +19,10 @@ import numpy as np
 import numpy.typing as npt
 import scipy.linalg
 from scipy.sparse import csc_matrix, csr_matrix
-from scipy.sparse.linalg import splu
+from scipy.sparse.linalg import SuperLU, splu
 from threadpoolctl import threadpool_limits
 
-_ZERO_EIGENVALUE = (
+ZERO_EIGENVALUE = (
     1e-9  # relative to the largest: the constant-pressure mode of an unconstrained model
 )
 
@@ -46,14 +46,9 @@ class SurfaceCondensation:
         K = csr_matrix(K)
         # The dense blocks are small: extra BLAS threads only contend (4x slower on a busy 2-core machine).
         with threadpool_limits(limits=1, user_api="blas"):
-            K_II_lu = splu(
-                csc_matrix(K[interior][:, interior]),
-                permc_spec="MMD_AT_PLUS_A",
-                options={"SymmetricMode": True},
-            )
+            K_II_lu = symmetric_lu(K[interior][:, interior], "MMD_AT_PLUS_A")
             K_SI = K[surface][:, interior].tocsr()
-            coupling = K_II_lu.solve(K_SI.T.toarray())
-            schur = K[surface][:, surface].toarray() - K_SI @ coupling
+            schur = _schur_complement(K, interior, surface, K_II_lu)
             M_SS = csr_matrix(M_s)[surface][:, surface].toarray()
             eigenvalues, modes = scipy.linalg.eigh(0.5 * (schur + schur.T), 0.5 * (M_SS + M_SS.T))
         return cls(interior, surface, K_SI, K_II_lu, eigenvalues, modes)
@@ -61,7 +56,7 @@ class SurfaceCondensation:
     @property
     def zero_modes(self) -> np.ndarray:
         """Mask of the zero-frequency (constant-pressure) modes, present when no DOF is constrained."""
-        return self.eigenvalues < _ZERO_EIGENVALUE * float(np.abs(self.eigenvalues).max())
+        return self.eigenvalues < ZERO_EIGENVALUE * float(np.abs(self.eigenvalues).max())
 
     def _split(self, vectors: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(K_II⁻¹ v_I, v_S − K_SI K_II⁻¹ v_I) for the columns of ``vectors`` (DOFs, k)."""
@@ -97,3 +92,43 @@ class SurfaceCondensation:
             weights = 1.0 / (self.eigenvalues[None, :] - mu[:, None])
         weights[np.ix_(mu == 0, self.zero_modes)] = 0.0
         return static[None] + np.einsum("nl,fn,nk->flk", V, weights, U)
+
+
+def symmetric_lu(A: csr_matrix, ordering: str) -> SuperLU:
+    """SuperLU of a symmetric positive (semi-)definite matrix with diagonal pivots only."""
+    return splu(
+        csc_matrix(A),
+        permc_spec=ordering,
+        options={"SymmetricMode": True, "DiagPivotThresh": 0.0},
+    )
+
+
+def _schur_complement(
+    K: csr_matrix, interior: np.ndarray, surface: np.ndarray, K_II_lu: SuperLU
+) -> np.ndarray:
+    """K_SS − K_SI K_II⁻¹ K_IS (dense) as the trailing block of one sparse LU with S ordered last.
+
+    The interior comes first in ``K_II_lu``'s fill-reducing order; the factorisation of
+    [[K_II, K_IS], [K_SI, K_SS + cI]] leaves L_SS U_SS = S + cI in its trailing block (the shift c keeps
+    that block definite when K is singular: the constant pressure). One factorisation replaces |S|
+    solves with K_II. Should SuperLU move a surface DOF out of the trailing block, the solves are done.
+    """
+    order = np.concatenate([interior[np.argsort(K_II_lu.perm_c)], surface])
+    n, s = order.size, surface.size
+    bordered = K[order][:, order].tocsc()
+    shift = float(np.abs(bordered.diagonal()[n - s :]).max())
+    bordered = bordered + csc_matrix(
+        (np.full(s, shift), (np.arange(n - s, n), np.arange(n - s, n))), shape=(n, n)
+    )
+    lu = symmetric_lu(bordered, "NATURAL")
+    position = lu.perm_c[n - s :] - (n - s)  # trailing-block position of each surface DOF
+    if not (
+        np.array_equal(lu.perm_r, lu.perm_c) and np.array_equal(np.sort(position), np.arange(s))
+    ):
+        K_SI = K[surface][:, interior]
+        coupling = K_II_lu.solve(K_SI.T.toarray())
+        return K[surface][:, surface].toarray() - K_SI @ coupling
+    trailing = lu.L[n - s :, n - s :].toarray() @ lu.U[n - s :, n - s :].toarray()
+    schur = trailing[np.ix_(position, position)]
+    schur[np.diag_indices(s)] -= shift
+    return schur

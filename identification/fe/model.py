@@ -29,10 +29,14 @@ from sloshtray.defaults import MODEL_KINDS
 from sloshtray.errors import InputError
 from sloshtray.identification.fe.axisymmetric import MeridianForms, check_azimuthal_order
 from sloshtray.identification.fe.condensation import SurfaceCondensation
+from sloshtray.identification.fe.sparse_modes import SparseModalBasis
 from sloshtray.identification.fe.volume import VolumeDiscretisation
 from sloshtray.identification.geometry.container import Container
 from sloshtray.identification.geometry.meshing import meridian_mesh, volume_mesh
 from sloshtray.identification.pendulum_model import DEFAULT_DENSITY, DEFAULT_GRAVITY
+
+DENSE_SURFACE_LIMIT = 2500
+"""Surface DOFs up to which the lowest modes come from the dense condensation (cubic in them)."""
 
 
 class Discretisation(Protocol):
@@ -144,6 +148,14 @@ class FEModel:
     def condensation(self) -> SurfaceCondensation:
         """The exact free-surface condensation (modes and static parts), computed once."""
         return SurfaceCondensation.of(self.K, self.M_s, self.surface_dofs)
+
+    def modal_basis(self, count: int) -> SurfaceCondensation | SparseModalBasis:
+        """At least the ``count`` lowest modes: the condensation when it exists, is small or most of its
+        modes are asked for, else those modes alone by sparse shift-invert Lanczos."""
+        surface = self.surface_dofs.size
+        if "condensation" in self.__dict__ or surface <= DENSE_SURFACE_LIMIT or 4 * count > surface:
+            return self.condensation
+        return SparseModalBasis.of(self.K, self.M_s, self.surface_dofs, count)
 
 
 def check_model_kind(model: str) -> str:

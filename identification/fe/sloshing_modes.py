@@ -74,7 +74,7 @@ class SloshingMode:
 
 def model_modes(fe_model: FEModel, count: int) -> list[SloshingMode]:
     """The ``count`` lowest nonzero-frequency modes of one FE model, ascending."""
-    condensation = fe_model.condensation
+    condensation = fe_model.modal_basis(count)
     rho, g = fe_model.density, fe_model.g
     keep = np.flatnonzero(~condensation.zero_modes)[:count]
     eigenvalues = condensation.eigenvalues[keep]

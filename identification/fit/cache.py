@@ -25,7 +25,7 @@ from sloshtray.identification.model_json import read_model, write_model
 from sloshtray.identification.pendulum_model import PendulumModel
 
 # Bump when the identification changes what it computes, so old entries are not reused.
-CACHE_VERSION = 6
+CACHE_VERSION = 7  # 7: graded 3-D meshes
 
 
 def cache_directory() -> Path:

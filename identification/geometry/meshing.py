@@ -1,7 +1,8 @@
 """Meshing the liquid body with gmsh: second-order (isoparametric P2) scikit-fem meshes.
 
 ``meridian_mesh`` meshes the meridian section (x = r, y = z) of an axisymmetric container;
-``volume_mesh`` the 3-D body of any kind (profile revolved, box, closed surface), whole or the y ≥ 0 half.
+``volume_mesh`` the 3-D body of any kind (profile revolved, box, closed surface), whole or the y ≥ 0 half,
+graded towards the free surface (a gmsh size field growing linearly with depth).
 Both are in the container frame (z = 0 at the free surface) and carry named boundaries (facet index
 arrays in ``mesh.boundaries``): ``free_surface``, ``wall``, and ``axis`` (meridian) or ``symmetry``
 (half model). The curved walls are gmsh's exact geometry (the container's Bézier pieces), and the
@@ -28,10 +29,18 @@ from sloshtray.identification.geometry.surface_cut import half_body
 from sloshtray.identification.geometry.surface_mesh import SurfaceMesh
 from sloshtray.sizes import check_memory
 
-# Default element size as a fraction of the container's characteristic length, tuned on the FE model:
-# meridian 0.01 gives the 30 lowest sloshing frequencies converged to 1e-5 (P2 error ~h^4); volume 0.073
-# gives about the paper's 3-D resolution (~3000 P2 nodes for the Martini half model).
-MESH_SIZE_FRACTION: dict[str, float] = {"meridian": 0.01, "volume": 0.073}
+# Default element size, tuned on the FE model: meridian 0.01 of the container's characteristic length
+# gives the 30 lowest sloshing frequencies converged to 1e-5 (P2 error ~h⁴); volume 0.03 of the
+# free surface's extent (on the surface; GRADING below it) gives the first three excitable frequencies
+# of a cylinder of any proportions within 8e-4 of Bessel's and the Martini glass's within 5e-4 of
+# its axisymmetric model (tests/benchmarks/bench_fe_3d.py).
+MESH_SIZE_FRACTION: dict[str, float] = {"meridian": 0.01, "volume": 0.03}
+GRADING = 6.0
+"""3-D element size at depth d below the free surface: mesh_size x (1 + GRADING d / D), D the free
+surface's extent. The sloshing modes decay with depth (mode n as exp(k_n z)), so the deep liquid needs
+far fewer elements; the size scales as a whole with mesh_size (a self-similar refinement)."""
+MAX_GROWTH = 4.0
+"""Largest element size of a graded mesh, in surface element sizes."""
 
 # A mesh container's surface is split into patches where neighbouring triangles meet at more than this
 # angle; the free surface must be one of them (gmsh remeshes each patch on its own parametrisation).
@@ -47,6 +56,11 @@ ELEMENTS_PER_CELL = {"meridian": 2.0, "volume": 6.0}
 """Triangles per square, tetrahedra per cube of side mesh_size (a structured estimate)."""
 BYTES_PER_ELEMENT = {"meridian": 3e3, "volume": 3e4}
 """Memory per quadratic element through assembly and the sparse factorisation (its fill-in in 3-D)."""
+SURFACE_NODES_PER_CELL = 5.0
+"""P2 nodes per square of side mesh_size on the free surface (measured: 2186 on the R 40 mm half disc
+at 2.4 mm, 4.95 per cell)."""
+DENSE_SURFACE_COPIES = 10
+"""Dense (surface DOFs)² arrays alive at once in the free-surface condensation and its eigensolve."""
 COARSE_FRACTION = 0.5
 """A mesh size above this fraction of the container's size is warned about as inaccurate."""
 COARSE_ERROR = 0.6
@@ -60,9 +74,12 @@ def characteristic_length(container: Container) -> float:
 
 
 def default_mesh_size(container: Container, model: str = "volume") -> float:
-    """Element size [m] for ``model`` ('meridian' or 'volume'): the TOML's mesh_size, else a fraction."""
+    """Element size [m] for ``model`` ('meridian' or 'volume'): the TOML's mesh_size, else a fraction
+    of the characteristic length (meridian) or of the free surface's extent (volume, on the surface)."""
     if container.mesh_size is not None:
         return container.mesh_size
+    if model == "volume":
+        return MESH_SIZE_FRACTION[model] * max(container.free_surface_size)
     return MESH_SIZE_FRACTION[model] * characteristic_length(container)
 
 
@@ -80,14 +97,25 @@ def meridian_mesh(container: Container, mesh_size: float | None = None) -> MeshT
 
 
 def volume_mesh(
-    container: Container, mesh_size: float | None = None, half: bool = False
+    container: Container,
+    mesh_size: float | None = None,
+    half: bool = False,
+    grading: float = GRADING,
 ) -> MeshTet2:
-    """P2 tetrahedra of the liquid body; with ``half`` only y ≥ 0, its y = 0 face named 'symmetry'."""
-    size = _checked_size(mesh_size, container, "volume")
+    """P2 tetrahedra of the liquid body; with ``half`` only y ≥ 0, its y = 0 face named 'symmetry'.
+
+    ``mesh_size`` is the element size on the free surface; at depth d it is mesh_size x
+    (1 + ``grading`` d / D), D the free surface's extent, up to ``MAX_GROWTH`` times (0: uniform).
+    """
+    if not (math.isfinite(grading) and grading >= 0):
+        raise InputError(f"grading must be a finite number ≥ 0, not {grading!r}")
+    size = _checked_size(mesh_size, container, "volume", grading, half)
+    slope = _slope(container, size, grading)
     body = container.surface
     if body is not None and half:
         body = half_body(body, container.name)
-    with _gmsh_model(size):
+    with _gmsh_model(size * _growth(container, size, slope), graded=slope > 0):
+        _grade_with_depth(size, slope)
         occ = gmsh.model.occ
         if container.kind == "axisymmetric":
             surface = _add_meridian_surface(container, plane="xz")
@@ -109,16 +137,29 @@ def volume_mesh(
         return _generate(dim=3, half=half, size=size)
 
 
-def _checked_size(mesh_size: float | None, container: Container, model: str) -> float:
+def _checked_size(
+    mesh_size: float | None,
+    container: Container,
+    model: str,
+    grading: float = 0.0,
+    half: bool = False,
+) -> float:
     size = default_mesh_size(container, model) if mesh_size is None else mesh_size
     if not (isinstance(size, int | float) and math.isfinite(size) and size > 0):
         raise InputError(f"mesh_size must be a positive length in m, not {mesh_size!r}")
     length = characteristic_length(container)
-    dim = 2 if model == "meridian" else 3
-    elements = ELEMENTS_PER_CELL[model] * (length / size) ** dim
+    if model == "meridian":
+        elements = ELEMENTS_PER_CELL[model] * (length / size) ** 2
+        nbytes = elements * BYTES_PER_ELEMENT[model]
+    else:
+        share = 0.5 if half else 1.0
+        elements = share * estimated_volume_elements(container, size, grading)
+        lx, ly = container.free_surface_size
+        surface_dofs = share * SURFACE_NODES_PER_CELL * lx * ly / size**2
+        nbytes = elements * BYTES_PER_ELEMENT[model] + DENSE_SURFACE_COPIES * 8 * surface_dofs**2
     check_memory(
         f"A {model} mesh of {container.name!r} with mesh_size {size:g} m (~{elements:.2g} elements)",
-        elements * BYTES_PER_ELEMENT[model],
+        nbytes,
     )
     if size > COARSE_FRACTION * length:
         expected = COARSE_ERROR * (size / length) ** 2
@@ -132,15 +173,61 @@ def _checked_size(mesh_size: float | None, container: Container, model: str) -> 
     return float(size)
 
 
-def _gmsh_model(size: float) -> AbstractContextManager[None]:
-    """A fresh gmsh model with the fixed meshing options for element size ``size`` [m]."""
+def _slope(container: Container, size: float, grading: float) -> float:
+    """Growth of the element size per unit depth: grading x size / D."""
+    return grading * size / max(container.free_surface_size)
+
+
+def _growth(container: Container, size: float, slope: float) -> float:
+    """Largest element size over surface size: 1 + slope x depth / size, at most MAX_GROWTH."""
+    return min(MAX_GROWTH, 1.0 + slope * container.fill_height / size)
+
+
+def estimated_volume_elements(container: Container, size: float, grading: float) -> float:
+    """Tetrahedra of a graded whole-body mesh: ELEMENTS_PER_CELL x ∫ lx ly dz / h(z)³ over the depth,
+    (lx, ly) the body's horizontal extents."""
+    lx, ly = _horizontal_extents(container)
+    depth = container.fill_height
+    slope = _slope(container, size, grading)
+    if slope <= 0:
+        return ELEMENTS_PER_CELL["volume"] * lx * ly * depth / size**3
+    cap = size * _growth(container, size, slope)  # h(z) = size + slope z up to the cap
+    graded_depth = (cap - size) / slope
+    graded = (size**-2 - cap**-2) / (2 * slope) + (depth - graded_depth) / cap**3
+    return ELEMENTS_PER_CELL["volume"] * lx * ly * graded
+
+
+def _horizontal_extents(container: Container) -> tuple[float, float]:
+    """Extents along x and y [m] of the whole liquid body (it may bulge below the free surface)."""
+    if container.kind == "axisymmetric":
+        diameter = 2 * float(container.wall_profile()[:, 0].max())
+        return diameter, diameter
+    if container.kind == "mesh":
+        assert container.surface is not None
+        lx, ly = np.ptp(container.surface.points[:, :2], axis=0)
+        return float(lx), float(ly)
+    return container.free_surface_size
+
+
+def _grade_with_depth(size: float, slope: float) -> None:
+    """Background size field size + slope x depth (gmsh clamps it at Mesh.MeshSizeMax)."""
+    if slope <= 0:
+        return
+    field = gmsh.model.mesh.field
+    tag = field.add("MathEval")
+    field.setString(tag, "F", f"{size!r} - {slope!r} * z")  # z ≤ 0 in the liquid
+    field.setAsBackgroundMesh(tag)
+
+
+def _gmsh_model(size: float, graded: bool = False) -> AbstractContextManager[None]:
+    """A fresh gmsh model with the fixed meshing options for element size ``size`` [m] (at most)."""
     return gmsh_model(
         {
             "Mesh.MeshSizeMax": size,
+            "Mesh.MeshSizeExtendFromBoundary": 0 if graded else 1,
             "Mesh.MeshSizeMin": 0.0,
             "Mesh.MeshSizeFromPoints": 0,
             "Mesh.MeshSizeFromCurvature": 0,
-            "Mesh.MeshSizeExtendFromBoundary": 1,
             "Mesh.Algorithm": 6,
             "Mesh.Algorithm3D": 1,
             "Mesh.ElementOrder": 2,
