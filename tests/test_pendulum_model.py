@@ -1,4 +1,5 @@
-"""The pendulum model's closed forms (9)-(11) against its own Lagrange matrices (8), and the JSON."""
+"""The pendulum model's closed forms (9)-(11) against its own Lagrange matrices (8), the analytic
+cylinder against independent references (geometry, tabulated Bessel root, hydrostatics), the JSON."""
 
 import json
 
@@ -6,12 +7,7 @@ import numpy as np
 import pytest
 
 from sloshtray.errors import InputError
-from sloshtray.identification.analytic import (
-    cylinder_hinge_depths,
-    cylinder_mass_depths,
-    cylinder_model,
-    cylinder_pendulum_masses,
-)
+from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.model_json import (
     model_from_dict,
     model_to_dict,
@@ -51,14 +47,17 @@ def test_low_frequency_sway_force_is_the_whole_liquid_mass(model):
     assert H_xx[0] / 1e-6 == pytest.approx(model.total_mass, rel=1e-6)
 
 
-def test_analytic_cylinder_model_is_consistent_with_the_closed_forms(model):
+def test_analytic_cylinder_model_against_independent_references(model):
+    # Geometry (ρπR²h, centroid h/2), the first root of J1' from the tables (Abramowitz & Stegun
+    # 9.5: 1.841183781) in the dispersion relation ω² = g k tanh(k h), and hydrostatics.
     R, h = 0.04, 0.05
     liquid_mass = 998.2 * np.pi * R**2 * h
     assert model.total_mass == pytest.approx(liquid_mass, rel=1e-14)
     assert model.centre_of_mass_depth == pytest.approx(h / 2, rel=1e-12)
-    np.testing.assert_allclose(model.masses, cylinder_pendulum_masses(R, h, 3, liquid_mass))
-    np.testing.assert_allclose(model.hinge_depths + model.lengths, cylinder_mass_depths(R, h, 3))
-    np.testing.assert_allclose(model.hinge_depths, cylinder_hinge_depths(R, h, 3))
+    k = 1.841183781 / R
+    assert model.natural_frequencies[0] == pytest.approx(
+        np.sqrt(9.81 * k * np.tanh(k * h)), rel=1e-9
+    )
     # A slow sway tilts the surface by −a/g: the wall elevation is −R a/g, modes plus direct term.
     static = model.elevation.evaluate(model.masses * 0 + 0.1 / 9.81, 0.1, 9.81)
     np.testing.assert_allclose(static, [-R * 0.1 / 9.81, R * 0.1 / 9.81], rtol=1e-12)
