@@ -39,3 +39,35 @@ def test_home_points_the_flange_down(name: str) -> None:
     robot = load_robot(name)
     assert robot.dh is not None
     assert dh.forward_kinematics(robot.dh, robot.home)[2, 2] == pytest.approx(-1.0, abs=1e-9)
+
+
+@pytest.mark.parametrize("name", bundled_robots())
+def test_collision_capsules_see_the_table_and_the_arm_itself(name: str) -> None:
+    """No contact at home; the shoulder turned down into the table, or the elbow folded onto the
+    upper arm, gives one (between the arm and the tabletop, or two non-neighbouring links)."""
+    robot = load_robot(name)
+    model = mujoco.MjModel.from_xml_path(str(robot.scene_path))
+    data = mujoco.MjData(model)
+    addresses = [model.joint(j).qposadr[0] for j in robot.joints]
+
+    def contacts(q: np.ndarray) -> set[tuple[str, str]]:
+        data.qpos[addresses] = q
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_collision(model, data)
+        pairs = set()
+        for contact in data.contact[: data.ncon]:
+            geoms = (contact.geom1, contact.geom2)
+            names = [model.geom(g).name or model.body(model.geom_bodyid[g]).name for g in geoms]
+            pairs.add(tuple(sorted(names)))
+        return pairs
+
+    assert contacts(robot.home) == set()
+    rng = np.random.default_rng(14)
+    found = set()
+    for _ in range(40):
+        found |= contacts(rng.uniform(model.jnt_range[addresses, 0], model.jnt_range[addresses, 1]))
+    assert any("tabletop" in pair for pair in found)
+    assert any("tabletop" not in pair for pair in found)  # a self-collision
+    # Of the arm's geoms only the collision capsules (group 3) touch anything; the visuals do not.
+    arm = [g for g in range(model.ngeom) if model.geom_bodyid[g] != 0]
+    assert all((model.geom_group[g] == 3) == bool(model.geom_contype[g]) for g in arm)

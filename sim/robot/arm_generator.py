@@ -17,11 +17,15 @@ UR3e was tuned for; its file said 0.12 m, but the payload body it added through 
 of mass at its position again, 0.24 m out. Tuned for the farther load, each loop is critically damped
 there and overdamped for the glass, which hangs nearer.) Links compensate their own weight through
 the actuators (gravcomp, actuatorgravcomp), as the arms' controllers do; a payload is not compensated.
-Visual capsules outline the links (no collision geoms: the arm never touches anything here).
+Each link is a capsule of its radius along its DH offset (visual, and collision in group 3); contacts are
+excluded between neighbouring links, between link 1 and the world (the table it stands on) and between
+the pairs that touch at home (structural overlaps); the glass has none, so MuJoCo sees a self-collision
+or a link on the table, and nothing else.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
 from pathlib import Path
 
@@ -95,20 +99,48 @@ def _inertial_in_body(facts: ArmFacts, i: int) -> tuple[np.ndarray, np.ndarray]:
     return com, np.array(full)
 
 
-def _capsule(placement: np.ndarray, radius: float) -> str:
-    """A visual capsule from the body origin to the next body's origin (or a disc if they coincide)."""
-    end = placement[:3, 3]
+def _link_geoms(end: np.ndarray, radius: float) -> list[str]:
+    """Visual and collision geometry of a link from its body origin to the next body's origin: a
+    capsule of the link's radius, or a sphere (the joint housing) where the two origins coincide."""
+    size = f'size="{radius:.3g}"'
     if np.linalg.norm(end) < 1e-6:
-        return (
-            f'<geom class="visual" type="cylinder" fromto="0 0 -{radius:.3g} 0 0 {radius:.3g}" '
-            f'size="{radius:.3g}"/>'
-        )
-    return f'<geom class="visual" fromto="0 0 0 {_numbers(end, 6)}" size="{radius:.3g}"/>'
+        shape = f'type="sphere" {size}'
+    else:
+        shape = f'fromto="0 0 0 {_numbers(end, 6)}" {size}'
+    return [f'<geom class="visual" {shape}/>', f'<geom class="collision" {shape}/>']
 
 
-def arm_xml(facts: ArmFacts, kp: np.ndarray | None = None, kv: np.ndarray | None = None) -> str:
-    """The robot MJCF (no floor); servo gains kp, kv per joint (default 1, 0: a draft to tune)."""
+def neighbour_pairs(facts: ArmFacts) -> list[tuple[str, str]]:
+    """Body pairs whose contacts are excluded: each link with the next (the base first), and link 1
+    with the world (it turns about the vertical axis through the base, its capsule on the table)."""
+    bodies = ("base", *facts.links)
+    return [("world", facts.links[0]), *itertools.pairwise(bodies)]
+
+
+def touching_at_home(xml: str) -> list[tuple[str, str]]:
+    """Body pairs of the arm whose collision capsules touch at home: structural (e.g. the UR10e's
+    wrist 1 and wrist 3 capsules, 0.120 m of radii around a 0.11985 m offset), excluded too."""
+    model = mujoco.MjModel.from_xml_string(xml)
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    mujoco.mj_forward(model, data)
+    pairs = {
+        tuple(sorted(model.body(model.geom_bodyid[g]).name for g in (c.geom1, c.geom2)))
+        for c in data.contact[: data.ncon]
+    }
+    return sorted(pairs)  # type: ignore[arg-type]
+
+
+def arm_xml(
+    facts: ArmFacts,
+    kp: np.ndarray | None = None,
+    kv: np.ndarray | None = None,
+    excluded: list[tuple[str, str]] | None = None,
+) -> str:
+    """The robot MJCF (no floor); servo gains kp, kv per joint (default 1, 0: a draft to tune);
+    contacts excluded between ``excluded`` body pairs (default :func:`neighbour_pairs`)."""
     n = facts.dh.joint_count
+    excluded = neighbour_pairs(facts) if excluded is None else excluded
     kp = np.ones(n) if kp is None else kp
     kv = np.zeros(n) if kv is None else kv
     placements = body_placements(facts.dh)
@@ -133,6 +165,11 @@ def arm_xml(facts: ArmFacts, kp: np.ndarray | None = None, kv: np.ndarray | None
         '      <default class="visual">',
         '        <geom type="capsule" contype="0" conaffinity="0" group="2" rgba="0.8 0.8 0.8 1"/>',
         "      </default>",
+        "      <!-- Collision capsules (group 3) of the links' radii: they touch each other and the",
+        "           table; the glass has no contacts. -->",
+        '      <default class="collision">',
+        '        <geom type="capsule" group="3" rgba="0.9 0.4 0.3 0.5"/>',
+        "      </default>",
         "    </default>",
         "  </default>",
         "  <custom>",
@@ -142,9 +179,14 @@ def arm_xml(facts: ArmFacts, kp: np.ndarray | None = None, kv: np.ndarray | None
         "  <worldbody>",
         f'    <body name="base" childclass="{facts.name}">',
         f'      <inertial mass="{facts.base_mass:g}" pos="0 0 0" diaginertia="0.01 0.01 0.01"/>',
-        f'      <geom class="visual" type="cylinder" size="{facts.radii[0] * 1.3:.3g} 0.02" '
-        'pos="0 0 0.02"/>',
+        *[
+            f'      <geom class="{kind}" type="cylinder" size="{facts.radii[0] * 1.3:.3g} 0.02" '
+            'pos="0 0 0.02"/>'
+            for kind in ("visual", "collision")
+        ],
     ]
+    if np.linalg.norm(placements[0][:3, 3]) > 1e-6:  # modified DH: the column up to joint 1
+        lines += [f"      {geom}" for geom in _link_geoms(placements[0][:3, 3], facts.radii[0])]
     indent = "      "
     for i in range(n):
         com, full = _inertial_in_body(facts, i)
@@ -157,7 +199,10 @@ def arm_xml(facts: ArmFacts, kp: np.ndarray | None = None, kv: np.ndarray | None
             f'fullinertia="{_numbers(full)}"/>',
             f'{indent}  <joint name="{facts.joints[i]}" range="{low!r} {high!r}" '
             f'actuatorfrcrange="-{facts.max_torque[i]:g} {facts.max_torque[i]:g}"/>',
-            f"{indent}  {_capsule(placements[i + 1], facts.radii[i])}",
+            *[
+                f"{indent}  {geom}"
+                for geom in _link_geoms(placements[i + 1][:3, 3], facts.radii[i])
+            ],
         ]
         indent += "  "
     flange = placements[-1]
@@ -168,7 +213,9 @@ def arm_xml(facts: ArmFacts, kp: np.ndarray | None = None, kv: np.ndarray | None
     for _ in range(n + 1):
         indent = indent[:-2]
         lines.append(f"{indent}</body>")
-    lines += ["  </worldbody>", "  <actuator>"]
+    lines += ["  </worldbody>", "  <contact>"]
+    lines += [f'    <exclude body1="{a}" body2="{b}"/>' for a, b in excluded]
+    lines += ["  </contact>", "  <actuator>"]
     for i in range(n):
         limit = facts.max_torque[i]
         lines.append(
@@ -213,11 +260,16 @@ def servo_gains_for(facts: ArmFacts) -> tuple[np.ndarray, np.ndarray]:
 
 
 def scene_xml(facts: ArmFacts) -> str:
-    """The arm on a table (top at z = 0), floor and lights."""
+    """The arm on a table (top at z = 0, under the base and the default task line), floor and lights.
+
+    The table collides with the arm's collision capsules (link 1 excepted, see :func:`neighbour_pairs`).
+    """
+    middle = np.asarray(facts.task_start[:2]) + 0.225 * np.asarray(facts.task_direction)
+    half = max(0.45, float(np.abs(middle).max()) + 0.3)
     return f"""<mujoco model="{facts.name} scene">
   <!-- The {facts.label} on a table: the base is the world origin, the table top the plane z = 0. -->
   <include file="{facts.name}.xml"/>
-  <statistic center="0 0 0.3" extent="1.2"/>
+  <statistic center="{_numbers(middle, 3)} 0.2" extent="{2 * half:.3g}"/>
   <visual>
     <headlight diffuse="0.6 0.6 0.6" ambient="0.1 0.1 0.1" specular="0 0 0"/>
     <global azimuth="120" elevation="-20" offwidth="1280" offheight="720"/>
@@ -225,8 +277,8 @@ def scene_xml(facts: ArmFacts) -> str:
   <worldbody>
     <light name="top" pos="0 0 2" dir="0 0 -1" type="directional"/>
     <geom name="floor" pos="0 0 -0.75" size="0 0 0.05" type="plane" rgba="0.2 0.3 0.4 1"/>
-    <geom name="tabletop" type="box" size="0.3 0.3 0.015" pos="0 0 -0.015" rgba="0.55 0.42 0.3 1"
-        contype="0" conaffinity="0"/>
+    <geom name="tabletop" type="box" size="{half:.3g} {half:.3g} 0.015" pos="{_numbers(middle, 3)} -0.015"
+        rgba="0.55 0.42 0.3 1"/>
   </worldbody>
 </mujoco>
 """
@@ -269,7 +321,9 @@ def write_arm(facts: ArmFacts, folder: Path) -> None:
     """Write NAME.xml (gains tuned), scene.xml and robot.toml into ``folder``."""
     folder.mkdir(parents=True, exist_ok=True)
     kp, kv = servo_gains_for(facts)
-    (folder / f"{facts.name}.xml").write_text(arm_xml(facts, kp, kv))
+    neighbours = neighbour_pairs(facts)
+    excluded = neighbours + [p for p in touching_at_home(arm_xml(facts)) if p not in neighbours]
+    (folder / f"{facts.name}.xml").write_text(arm_xml(facts, kp, kv, excluded))
     (folder / "scene.xml").write_text(scene_xml(facts))
     (folder / "robot.toml").write_text(robot_toml(facts))
 

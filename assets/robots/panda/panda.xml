@@ -17,6 +17,11 @@
       <default class="visual">
         <geom type="capsule" contype="0" conaffinity="0" group="2" rgba="0.8 0.8 0.8 1"/>
       </default>
+      <!-- Collision capsules (group 3) of the links' radii: they touch each other and the
+           table; the glass has no contacts. -->
+      <default class="collision">
+        <geom type="capsule" group="3" rgba="0.9 0.4 0.3 0.5"/>
+      </default>
     </default>
   </default>
   <custom>
@@ -27,34 +32,44 @@
     <body name="base" childclass="panda">
       <inertial mass="0.629769" pos="0 0 0" diaginertia="0.01 0.01 0.01"/>
       <geom class="visual" type="cylinder" size="0.078 0.02" pos="0 0 0.02"/>
+      <geom class="collision" type="cylinder" size="0.078 0.02" pos="0 0 0.02"/>
+      <geom class="visual" fromto="0 0 0 0 0 0.333" size="0.06"/>
+      <geom class="collision" fromto="0 0 0 0 0 0.333" size="0.06"/>
       <body name="link1" pos="0 0 0.333" quat="1 0 0 0" gravcomp="1">
         <inertial mass="4.970684" pos="0.003875 0.002081 -0.04762" fullinertia="0.70337 0.70661 0.009117 -0.000139 0.006772 0.019169"/>
         <joint name="joint1" range="-2.8973 2.8973" actuatorfrcrange="-87 87"/>
-        <geom class="visual" type="cylinder" fromto="0 0 -0.06 0 0 0.06" size="0.06"/>
+        <geom class="visual" type="sphere" size="0.06"/>
+        <geom class="collision" type="sphere" size="0.06"/>
         <body name="link2" pos="0 0 0" quat="0.707106781187 -0.707106781187 0 0" gravcomp="1">
           <inertial mass="0.646926" pos="-0.003141 -0.02872 0.003495" fullinertia="0.007962 0.02811 0.025995 -0.003925 0.010254 0.000704"/>
           <joint name="joint2" range="-1.7628 1.7628" actuatorfrcrange="-87 87"/>
           <geom class="visual" fromto="0 0 0 0 -0.316 0" size="0.06"/>
+          <geom class="collision" fromto="0 0 0 0 -0.316 0" size="0.06"/>
           <body name="link3" pos="0 -0.316 0" quat="0.707106781187 0.707106781187 0 0" gravcomp="1">
             <inertial mass="3.228604" pos="0.027518 0.039252 -0.066502" fullinertia="0.037242 0.036155 0.01083 -0.004761 -0.011396 -0.012805"/>
             <joint name="joint3" range="-2.8973 2.8973" actuatorfrcrange="-87 87"/>
             <geom class="visual" fromto="0 0 0 0.0825 0 0" size="0.06"/>
+            <geom class="collision" fromto="0 0 0 0.0825 0 0" size="0.06"/>
             <body name="link4" pos="0.0825 0 0" quat="0.707106781187 0.707106781187 0 0" gravcomp="1">
               <inertial mass="3.587895" pos="-0.05317 0.104419 0.027454" fullinertia="0.025853 0.019552 0.028323 0.007796 -0.001332 0.008641"/>
               <joint name="joint4" range="-3.0718 -0.0698" actuatorfrcrange="-87 87"/>
               <geom class="visual" fromto="0 0 0 -0.0825 0.384 0" size="0.06"/>
+              <geom class="collision" fromto="0 0 0 -0.0825 0.384 0" size="0.06"/>
               <body name="link5" pos="-0.0825 0.384 0" quat="0.707106781187 -0.707106781187 0 0" gravcomp="1">
                 <inertial mass="1.225946" pos="-0.011953 0.041065 -0.038437" fullinertia="0.035549 0.029474 0.008627 -0.002117 -0.004037 0.000229"/>
                 <joint name="joint5" range="-2.8973 2.8973" actuatorfrcrange="-12 12"/>
-                <geom class="visual" type="cylinder" fromto="0 0 -0.05 0 0 0.05" size="0.05"/>
+                <geom class="visual" type="sphere" size="0.05"/>
+                <geom class="collision" type="sphere" size="0.05"/>
                 <body name="link6" pos="0 0 0" quat="0.707106781187 0.707106781187 0 0" gravcomp="1">
                   <inertial mass="1.666555" pos="0.060149 -0.014117 -0.010517" fullinertia="0.001964 0.004354 0.005433 0.000109 -0.001158 0.000341"/>
                   <joint name="joint6" range="-0.0175 3.7525" actuatorfrcrange="-12 12"/>
                   <geom class="visual" fromto="0 0 0 0.088 0 0" size="0.05"/>
+                  <geom class="collision" fromto="0 0 0 0.088 0 0" size="0.05"/>
                   <body name="link7" pos="0.088 0 0" quat="0.707106781187 0.707106781187 0 0" gravcomp="1">
                     <inertial mass="0.735522" pos="0.010517 -0.004252 0.061597" fullinertia="0.012516 0.010027 0.004815 -0.000428 -0.001196 -0.000741"/>
                     <joint name="joint7" range="-2.8973 2.8973" actuatorfrcrange="-12 12"/>
                     <geom class="visual" fromto="0 0 0 0 0 0.107" size="0.045"/>
+                    <geom class="collision" fromto="0 0 0 0 0 0.107" size="0.045"/>
                     <site name="attachment_site" pos="0 0 0.107" quat="1 0 0 0" size="0.005" rgba="1 0 0 1" group="1"/>
                   </body>
                 </body>
@@ -65,6 +80,21 @@
       </body>
     </body>
   </worldbody>
+  <contact>
+    <exclude body1="world" body2="link1"/>
+    <exclude body1="base" body2="link1"/>
+    <exclude body1="link1" body2="link2"/>
+    <exclude body1="link2" body2="link3"/>
+    <exclude body1="link3" body2="link4"/>
+    <exclude body1="link4" body2="link5"/>
+    <exclude body1="link5" body2="link6"/>
+    <exclude body1="link6" body2="link7"/>
+    <exclude body1="base" body2="link2"/>
+    <exclude body1="link2" body2="link4"/>
+    <exclude body1="link4" body2="link6"/>
+    <exclude body1="link4" body2="link7"/>
+    <exclude body1="link5" body2="link7"/>
+  </contact>
   <actuator>
     <general name="actuator1" class="panda" joint="joint1" forcerange="-87 87" ctrlrange="-2.8973 2.8973" gainprm="2.45e+04" biasprm="0 -2.45e+04 -650"/>
     <general name="actuator2" class="panda" joint="joint2" forcerange="-87 87" ctrlrange="-1.7628 1.7628" gainprm="2.457e+04" biasprm="0 -2.457e+04 -651.8"/>

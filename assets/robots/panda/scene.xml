@@ -1,7 +1,7 @@
 <mujoco model="panda scene">
   <!-- The Franka Panda on a table: the base is the world origin, the table top the plane z = 0. -->
   <include file="panda.xml"/>
-  <statistic center="0 0 0.3" extent="1.2"/>
+  <statistic center="0.4 0 0.2" extent="1.4"/>
   <visual>
     <headlight diffuse="0.6 0.6 0.6" ambient="0.1 0.1 0.1" specular="0 0 0"/>
     <global azimuth="120" elevation="-20" offwidth="1280" offheight="720"/>
@@ -9,7 +9,7 @@
   <worldbody>
     <light name="top" pos="0 0 2" dir="0 0 -1" type="directional"/>
     <geom name="floor" pos="0 0 -0.75" size="0 0 0.05" type="plane" rgba="0.2 0.3 0.4 1"/>
-    <geom name="tabletop" type="box" size="0.3 0.3 0.015" pos="0 0 -0.015" rgba="0.55 0.42 0.3 1"
-        contype="0" conaffinity="0"/>
+    <geom name="tabletop" type="box" size="0.7 0.7 0.015" pos="0.4 0 -0.015"
+        rgba="0.55 0.42 0.3 1"/>
   </worldbody>
 </mujoco>

@@ -17,6 +17,11 @@
       <default class="visual">
         <geom type="capsule" contype="0" conaffinity="0" group="2" rgba="0.8 0.8 0.8 1"/>
       </default>
+      <!-- Collision capsules (group 3) of the links' radii: they touch each other and the
+           table; the glass has no contacts. -->
+      <default class="collision">
+        <geom type="capsule" group="3" rgba="0.9 0.4 0.3 0.5"/>
+      </default>
     </default>
   </default>
   <custom>
@@ -27,30 +32,37 @@
     <body name="base" childclass="ur10e">
       <inertial mass="4" pos="0 0 0" diaginertia="0.01 0.01 0.01"/>
       <geom class="visual" type="cylinder" size="0.0975 0.02" pos="0 0 0.02"/>
+      <geom class="collision" type="cylinder" size="0.0975 0.02" pos="0 0 0.02"/>
       <body name="shoulder_link" pos="0 0 0" quat="1 0 0 0" gravcomp="1">
         <inertial mass="7.369" pos="0.021 -0.027 0.1807" fullinertia="0.02417953125 0.0207253125 0.02417953125 0 0 0"/>
         <joint name="shoulder_pan_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-330 330"/>
         <geom class="visual" fromto="0 0 0 0 0 0.1807" size="0.075"/>
+        <geom class="collision" fromto="0 0 0 0 0 0.1807" size="0.075"/>
         <body name="upper_arm_link" pos="0 0 0.1807" quat="0.707106781187 0.707106781187 0 0" gravcomp="1">
           <inertial mass="13.051" pos="-0.2327 0 0.158" fullinertia="0.0367059375 0.426633155066 0.426633155066 0 0 0"/>
           <joint name="shoulder_lift_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-330 330"/>
           <geom class="visual" fromto="0 0 0 -0.6127 0 0" size="0.075"/>
+          <geom class="collision" fromto="0 0 0 -0.6127 0 0" size="0.075"/>
           <body name="forearm_link" pos="-0.6127 0 0" quat="1 0 0 0" gravcomp="1">
             <inertial mass="3.989" pos="-0.33155 0 0.068" fullinertia="0.0112190625 0.114199885131 0.114199885131 0 0 0"/>
             <joint name="elbow_joint" range="-3.141592653589793 3.141592653589793" actuatorfrcrange="-150 150"/>
             <geom class="visual" fromto="0 0 0 -0.57155 0 0" size="0.075"/>
+            <geom class="collision" fromto="0 0 0 -0.57155 0 0" size="0.075"/>
             <body name="wrist_1_link" pos="-0.57155 0 0" quat="1 0 0 0" gravcomp="1">
               <inertial mass="2.1" pos="0 -0.018 0.18115" fullinertia="0.006890625 0.00590625 0.006890625 0 0 0"/>
               <joint name="wrist_1_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-56 56"/>
               <geom class="visual" fromto="0 0 0 0 0 0.17415" size="0.075"/>
+              <geom class="collision" fromto="0 0 0 0 0 0.17415" size="0.075"/>
               <body name="wrist_2_link" pos="0 0 0.17415" quat="0.707106781187 0.707106781187 0 0" gravcomp="1">
                 <inertial mass="1.98" pos="0 0.018 0.11285" fullinertia="0.006496875 0.00556875 0.006496875 0 0 0"/>
                 <joint name="wrist_2_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-56 56"/>
                 <geom class="visual" fromto="0 0 0 0 0 0.11985" size="0.075"/>
+                <geom class="collision" fromto="0 0 0 0 0 0.11985" size="0.075"/>
                 <body name="wrist_3_link" pos="0 0 0.11985" quat="0.707106781187 -0.707106781187 0 0" gravcomp="1">
                   <inertial mass="0.615" pos="0 0 0.09055" fullinertia="0.00072646875 0.00072646875 0.0006226875 0 0 0"/>
                   <joint name="wrist_3_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-56 56"/>
                   <geom class="visual" fromto="0 0 0 0 0 0.11655" size="0.045"/>
+                  <geom class="collision" fromto="0 0 0 0 0 0.11655" size="0.045"/>
                   <site name="attachment_site" pos="0 0 0.11655" quat="1 0 0 0" size="0.005" rgba="1 0 0 1" group="1"/>
                 </body>
               </body>
@@ -60,6 +72,16 @@
       </body>
     </body>
   </worldbody>
+  <contact>
+    <exclude body1="world" body2="shoulder_link"/>
+    <exclude body1="base" body2="shoulder_link"/>
+    <exclude body1="shoulder_link" body2="upper_arm_link"/>
+    <exclude body1="upper_arm_link" body2="forearm_link"/>
+    <exclude body1="forearm_link" body2="wrist_1_link"/>
+    <exclude body1="wrist_1_link" body2="wrist_2_link"/>
+    <exclude body1="wrist_2_link" body2="wrist_3_link"/>
+    <exclude body1="wrist_1_link" body2="wrist_3_link"/>
+  </contact>
   <actuator>
     <general name="shoulder_pan" class="ur10e" joint="shoulder_pan_joint" forcerange="-330 330" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="8.561e+04" biasprm="0 -8.561e+04 -2271"/>
     <general name="shoulder_lift" class="ur10e" joint="shoulder_lift_joint" forcerange="-330 330" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="8.298e+04" biasprm="0 -8.298e+04 -2201"/>

@@ -17,6 +17,11 @@
       <default class="visual">
         <geom type="capsule" contype="0" conaffinity="0" group="2" rgba="0.8 0.8 0.8 1"/>
       </default>
+      <!-- Collision capsules (group 3) of the links' radii: they touch each other and the
+           table; the glass has no contacts. -->
+      <default class="collision">
+        <geom type="capsule" group="3" rgba="0.9 0.4 0.3 0.5"/>
+      </default>
     </default>
   </default>
   <custom>
@@ -27,30 +32,37 @@
     <body name="base" childclass="ur3e">
       <inertial mass="2" pos="0 0 0" diaginertia="0.01 0.01 0.01"/>
       <geom class="visual" type="cylinder" size="0.0585 0.02" pos="0 0 0.02"/>
+      <geom class="collision" type="cylinder" size="0.0585 0.02" pos="0 0 0.02"/>
       <body name="shoulder_link" pos="0 0 0" quat="1 0 0 0" gravcomp="1">
         <inertial mass="1.98" pos="0 0 0.13185" fullinertia="0.00809317 0.00809317 0.005625 0 0 0"/>
         <joint name="shoulder_pan_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-54 54"/>
         <geom class="visual" fromto="0 0 0 0 0 0.15185" size="0.045"/>
+        <geom class="collision" fromto="0 0 0 0 0 0.15185" size="0.045"/>
         <body name="upper_arm_link" pos="0 0 0.15185" quat="0.707106781187 0.707106781187 0 0" gravcomp="1">
           <inertial mass="3.4445" pos="-0.11355 0 0.1157" fullinertia="0.00961875 0.0217285 0.0217285 0 0 0"/>
           <joint name="shoulder_lift_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-54 54"/>
           <geom class="visual" fromto="0 0 0 -0.24355 0 0" size="0.045"/>
+          <geom class="collision" fromto="0 0 0 -0.24355 0 0" size="0.045"/>
           <body name="forearm_link" pos="-0.24355 0 0" quat="1 0 0 0" gravcomp="1">
             <inertial mass="1.437" pos="-0.1632 0 0.0238" fullinertia="0.00354375 0.00654457 0.00654457 0 0 0"/>
             <joint name="elbow_joint" range="-3.141592653589793 3.141592653589793" actuatorfrcrange="-28 28"/>
             <geom class="visual" fromto="0 0 0 -0.2132 0 0" size="0.038"/>
+            <geom class="collision" fromto="0 0 0 -0.2132 0 0" size="0.038"/>
             <body name="wrist_1_link" pos="-0.2132 0 0" quat="1 0 0 0" gravcomp="1">
               <inertial mass="0.871" pos="0 -0.01 0.13105" fullinertia="0.002085 0.002085 0.00225 0 0 0"/>
               <joint name="wrist_1_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-9 9"/>
               <geom class="visual" fromto="0 0 0 0 0 0.13105" size="0.032"/>
+              <geom class="collision" fromto="0 0 0 0 0 0.13105" size="0.032"/>
               <body name="wrist_2_link" pos="0 0 0.13105" quat="0.707106781187 0.707106781187 0 0" gravcomp="1">
                 <inertial mass="0.805" pos="0 0.01 0.08535" fullinertia="0.002085 0.002085 0.00225 0 0 0"/>
                 <joint name="wrist_2_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-9 9"/>
                 <geom class="visual" fromto="0 0 0 0 0 0.08535" size="0.032"/>
+                <geom class="collision" fromto="0 0 0 0 0 0.08535" size="0.032"/>
                 <body name="wrist_3_link" pos="0 0 0.08535" quat="0.707106781187 -0.707106781187 0 0" gravcomp="1">
                   <inertial mass="0.261" pos="0 0 0.0721" fullinertia="0.000136267 0.000136267 0.0001792 0 0 0"/>
                   <joint name="wrist_3_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-9 9"/>
                   <geom class="visual" fromto="0 0 0 0 0 0.0921" size="0.032"/>
+                  <geom class="collision" fromto="0 0 0 0 0 0.0921" size="0.032"/>
                   <site name="attachment_site" pos="0 0 0.0921" quat="1 0 0 0" size="0.005" rgba="1 0 0 1" group="1"/>
                 </body>
               </body>
@@ -60,6 +72,15 @@
       </body>
     </body>
   </worldbody>
+  <contact>
+    <exclude body1="world" body2="shoulder_link"/>
+    <exclude body1="base" body2="shoulder_link"/>
+    <exclude body1="shoulder_link" body2="upper_arm_link"/>
+    <exclude body1="upper_arm_link" body2="forearm_link"/>
+    <exclude body1="forearm_link" body2="wrist_1_link"/>
+    <exclude body1="wrist_1_link" body2="wrist_2_link"/>
+    <exclude body1="wrist_2_link" body2="wrist_3_link"/>
+  </contact>
   <actuator>
     <general name="shoulder_pan" class="ur3e" joint="shoulder_pan_joint" forcerange="-54 54" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="9209" biasprm="0 -9209 -244.3"/>
     <general name="shoulder_lift" class="ur3e" joint="shoulder_lift_joint" forcerange="-54 54" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="8638" biasprm="0 -8638 -229.1"/>

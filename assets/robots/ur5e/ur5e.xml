@@ -17,6 +17,11 @@
       <default class="visual">
         <geom type="capsule" contype="0" conaffinity="0" group="2" rgba="0.8 0.8 0.8 1"/>
       </default>
+      <!-- Collision capsules (group 3) of the links' radii: they touch each other and the
+           table; the glass has no contacts. -->
+      <default class="collision">
+        <geom type="capsule" group="3" rgba="0.9 0.4 0.3 0.5"/>
+      </default>
     </default>
   </default>
   <custom>
@@ -27,30 +32,37 @@
     <body name="base" childclass="ur5e">
       <inertial mass="4" pos="0 0 0" diaginertia="0.01 0.01 0.01"/>
       <geom class="visual" type="cylinder" size="0.078 0.02" pos="0 0 0.02"/>
+      <geom class="collision" type="cylinder" size="0.078 0.02" pos="0 0 0.02"/>
       <body name="shoulder_link" pos="0 0 0" quat="1 0 0 0" gravcomp="1">
         <inertial mass="3.761" pos="0 -0.00193 0.13689" fullinertia="0.0078981 0.0067698 0.0078981 0 0 0"/>
         <joint name="shoulder_pan_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-150 150"/>
         <geom class="visual" fromto="0 0 0 0 0 0.1625" size="0.06"/>
+        <geom class="collision" fromto="0 0 0 0 0 0.1625" size="0.06"/>
         <body name="upper_arm_link" pos="0 0 0.1625" quat="0.707106781187 0.707106781187 0 0" gravcomp="1">
           <inertial mass="8.058" pos="-0.2125 0 0.11336" fullinertia="0.011748564 0.1271639695 0.1271639695 0 0 0"/>
           <joint name="shoulder_lift_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-150 150"/>
           <geom class="visual" fromto="0 0 0 -0.425 0 0" size="0.054"/>
+          <geom class="collision" fromto="0 0 0 -0.425 0 0" size="0.054"/>
           <body name="forearm_link" pos="-0.425 0 0" quat="1 0 0 0" gravcomp="1">
             <inertial mass="2.846" pos="-0.2422 0 0.0265" fullinertia="0.0022768 0.0376195758867 0.0376195758867 0 0 0"/>
             <joint name="elbow_joint" range="-3.141592653589793 3.141592653589793" actuatorfrcrange="-150 150"/>
             <geom class="visual" fromto="0 0 0 -0.3922 0 0" size="0.04"/>
+            <geom class="collision" fromto="0 0 0 -0.3922 0 0" size="0.04"/>
             <body name="wrist_1_link" pos="-0.3922 0 0" quat="1 0 0 0" gravcomp="1">
               <inertial mass="1.37" pos="0 -0.01634 0.1315" fullinertia="0.0016183125 0.001387125 0.0016183125 0 0 0"/>
               <joint name="wrist_1_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-28 28"/>
               <geom class="visual" fromto="0 0 0 0 0 0.1333" size="0.045"/>
+              <geom class="collision" fromto="0 0 0 0 0 0.1333" size="0.045"/>
               <body name="wrist_2_link" pos="0 0 0.1333" quat="0.707106781187 0.707106781187 0 0" gravcomp="1">
                 <inertial mass="1.3" pos="0 0.01634 0.0979" fullinertia="0.001535625 0.00131625 0.001535625 0 0 0"/>
                 <joint name="wrist_2_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-28 28"/>
                 <geom class="visual" fromto="0 0 0 0 0 0.0997" size="0.045"/>
+                <geom class="collision" fromto="0 0 0 0 0 0.0997" size="0.045"/>
                 <body name="wrist_3_link" pos="0 0 0.0997" quat="0.707106781187 -0.707106781187 0 0" gravcomp="1">
                   <inertial mass="0.365" pos="0 0 0.098441" fullinertia="0.00043115625 0.00043115625 0.0003695625 0 0 0"/>
                   <joint name="wrist_3_joint" range="-6.283185307179586 6.283185307179586" actuatorfrcrange="-28 28"/>
                   <geom class="visual" fromto="0 0 0 0 0 0.0996" size="0.045"/>
+                  <geom class="collision" fromto="0 0 0 0 0 0.0996" size="0.045"/>
                   <site name="attachment_site" pos="0 0 0.0996" quat="1 0 0 0" size="0.005" rgba="1 0 0 1" group="1"/>
                 </body>
               </body>
@@ -60,6 +72,15 @@
       </body>
     </body>
   </worldbody>
+  <contact>
+    <exclude body1="world" body2="shoulder_link"/>
+    <exclude body1="base" body2="shoulder_link"/>
+    <exclude body1="shoulder_link" body2="upper_arm_link"/>
+    <exclude body1="upper_arm_link" body2="forearm_link"/>
+    <exclude body1="forearm_link" body2="wrist_1_link"/>
+    <exclude body1="wrist_1_link" body2="wrist_2_link"/>
+    <exclude body1="wrist_2_link" body2="wrist_3_link"/>
+  </contact>
   <actuator>
     <general name="shoulder_pan" class="ur5e" joint="shoulder_pan_joint" forcerange="-150 150" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="3.235e+04" biasprm="0 -3.235e+04 -858.1"/>
     <general name="shoulder_lift" class="ur5e" joint="shoulder_lift_joint" forcerange="-150 150" ctrlrange="-6.283185307179586 6.283185307179586" gainprm="3.147e+04" biasprm="0 -3.147e+04 -834.8"/>
