@@ -10,7 +10,9 @@ put through the published DH forward kinematics (not MuJoCo), carry the flange a
 
 from __future__ import annotations
 
+import ast
 import csv
+import re
 from pathlib import Path
 
 import numpy as np
@@ -88,20 +90,25 @@ def test_sim_sweep_on_the_panda_runs_the_episode_of_its_task_line(
     assert float(slow["sim_residual_elevation_mm"]) < 0.05
 
 
-def test_export_command_writes_files_that_move_the_flange_along_the_line(tmp_path: Path) -> None:
-    """0.2 m in 1 s on the UR3e: the CSV and the JSON read back alike, start at home and at rest, and
-    the published forward kinematics moves the flange by the move's 0.2 m along the task direction
-    (at rest at both ends of the move the glass hangs upright: flange and container move alike); the
-    URScript streams one servoj per sample."""
-    robot = load_robot("ur3e")
+@pytest.fixture(scope="module")
+def exported(tmp_path_factory) -> Path:
+    """``sloshtray export`` of 0.2 m in 1 s on the UR3e: move.csv with m.script, and move.json."""
+    folder = tmp_path_factory.mktemp("export")
     task = ["--distance", "0.2", "--duration", "1"]
-    csv_file, json_file, script = (
-        tmp_path / "move.csv",
-        tmp_path / "move.json",
-        tmp_path / "m.script",
-    )
+    csv_file, script = folder / "move.csv", folder / "m.script"
     assert main(["export", "martini", str(csv_file), *task, "--urscript", str(script)]) == 0
-    assert main(["export", "martini", str(json_file), *task]) == 0
+    assert main(["export", "martini", str(folder / "move.json"), *task]) == 0
+    return folder
+
+
+def test_export_command_writes_files_that_move_the_flange_along_the_line(exported: Path) -> None:
+    """The CSV and the JSON read back alike, start at home and at rest, and the published forward
+    kinematics moves the flange by the move's 0.2 m along the task direction (at rest at both ends
+    of the move the glass hangs upright: flange and container move alike); the URScript streams
+    one servoj per sample."""
+    robot = load_robot("ur3e")
+    csv_file, json_file = exported / "move.csv", exported / "move.json"
+    script = exported / "m.script"
     back, document = read_export(csv_file), read_export(json_file)
     assert back.robot_name == document.robot_name == "ur3e" and back.joints == robot.joints
     for name in ("t", "q", "qd", "qdd"):
@@ -118,3 +125,50 @@ def test_export_command_writes_files_that_move_the_flange_along_the_line(tmp_pat
     assert len(servo) == back.t.size and lines[-1] == "sloshtray_trajectory()"
     first = np.array(servo[0][len("  servoj([") :].split("]")[0].split(", "), float)
     np.testing.assert_allclose(first, back.q[0], atol=1e-9)
+
+
+def _readme_ur_rtde_snippet() -> str:
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
+    start = readme.index("```python\n", readme.index("Playing the CSV with `ur_rtde`")) + 10
+    return readme[start : readme.index("```\n", start)]
+
+
+def _accepts(function: object, positional: int) -> bool:
+    """Whether one of a pybind11 method's signatures (its docstring) takes ``positional`` arguments
+    after self."""
+    signatures = re.findall(r"^(?:\d+\. )?\w+\(self: [^,)]+(.*)\) ->", function.__doc__, re.M)
+    for signature in signatures:
+        parameters = [p for p in re.split(r",\s*(?![^\[]*\])", signature) if p.strip()]
+        required = sum("=" not in p for p in parameters)
+        if required <= positional <= len(parameters):
+            return True
+    return False
+
+
+def test_readme_ur_rtde_example_matches_the_api_and_reads_an_export(exported: Path, monkeypatch):
+    """Every ``arm.<method>(...)`` of the README's example exists in ur_rtde's RTDEControlInterface
+    and takes its arguments (no arm is reachable: the interface is not constructed); its reading
+    part, run on an exported CSV, gives the file's joint positions."""
+    rtde_control = pytest.importorskip("rtde_control")
+    snippet = _readme_ur_rtde_snippet()
+    tree = ast.parse(snippet)
+    calls = [
+        node
+        for node in ast.walk(tree)
+        if isinstance(node, ast.Call)
+        and isinstance(node.func, ast.Attribute)
+        and isinstance(node.func.value, ast.Name)
+        and node.func.value.id in ("arm", "rtde_control")
+    ]
+    interface = rtde_control.RTDEControlInterface
+    used = {call.func.attr for call in calls}
+    assert {"moveJ", "servoJ", "initPeriod", "waitPeriod", "servoStop", "stopScript"} <= used
+    for call in calls:
+        method = interface.__init__ if call.func.attr == "RTDEControlInterface" else None
+        method = method or getattr(interface, call.func.attr)
+        assert _accepts(method, len(call.args)), ast.unparse(call)
+    monkeypatch.chdir(exported)
+    reading = snippet[: snippet.index("arm = ")].replace("import rtde_control\n", "")
+    namespace: dict = {}
+    exec(reading, namespace)
+    np.testing.assert_allclose(namespace["joints"], read_export("move.csv").q, atol=0)
