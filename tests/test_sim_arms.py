@@ -65,6 +65,7 @@ def test_martini_tray_move_on_each_arm(martini, episodes, name: str, monkeypatch
     assert metrics.residual_elevation_mm < 0.05
     assert metrics.max_joint_speed_ratio < 1 and metrics.max_torque_ratio < 1
     assert metrics.max_tracking_error_mm < 0.1
+    assert metrics.arm_contact_seconds == 0.0  # no self-collision, no link on the table
     bound = SplineBound()
     assert joints.max_position_error <= bound.position
     assert joints.max_orientation_error <= bound.orientation
@@ -88,6 +89,22 @@ def test_sim_sweep_on_the_panda_runs_the_episode_of_its_task_line(
     slow = rows[2.0]
     assert float(slow["sim_max_joint_speed_ratio"]) < expected["max_joint_speed_ratio"]
     assert float(slow["sim_residual_elevation_mm"]) < 0.05
+
+
+def test_an_arm_pressed_onto_the_table_fails_the_episode(capsys) -> None:
+    """The glass 0.1 m below the table top puts the UR3e's wrist on the table: its collision
+    capsules meet the tabletop, which the episode reports (exit 3, one sentence)."""
+    argv = [
+        "episode",
+        "martini",
+        "--start=-0.1,0.30,-0.1",
+        "--distance",
+        "0.05",
+        "--duration",
+        "0.5",
+    ]
+    assert main(argv) == 3
+    assert "the UR3e touched itself or the table for" in capsys.readouterr().err
 
 
 @pytest.fixture(scope="module")

@@ -268,11 +268,16 @@ FAILED_CHECKS = 3
 
 def _checked(record: dict, max_tracking_error: float, robot_label: str) -> int:
     """0, or FAILED_CHECKS after one sentence per failed check: the joint torques saturated (the
-    servos could not follow the plan) or the container strayed beyond --max-tracking-error."""
+    servos could not follow the plan), the arm's collision capsules met (itself or the table), or the
+    container strayed beyond --max-tracking-error."""
     failures = []
     if record["max_torque_ratio"] >= 1:  # the servos clip at the limit: 1 is saturation
         failures.append(
             f"the joint torques saturate (peak {record['max_torque_ratio']:.3g} x the {robot_label}'s limit)"
+        )
+    if record["arm_contact_seconds"] > 0:
+        failures.append(
+            f"the {robot_label} touched itself or the table for {record['arm_contact_seconds']:.3g} s"
         )
     if record["max_tracking_error_mm"] > max_tracking_error:
         failures.append(

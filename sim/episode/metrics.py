@@ -47,6 +47,7 @@ class EpisodeTraces:
     joint_commands: np.ndarray  # (T, 6) [rad] IK reference in force at that step
     liquid_force: np.ndarray  # (T, 3) [N]
     liquid_torque: np.ndarray  # (T, 3) [N m]
+    arm_contacts: np.ndarray  # (T,) contacts of the arm's collision geoms (itself, the table)
 
     @property
     def pitch(self) -> np.ndarray:
@@ -186,6 +187,7 @@ class EpisodeMetrics:
     wall_seconds: float
     real_time_factor: float
     max_torque_ratio: float
+    arm_contact_seconds: float
     physics_rate_hz: float
     physics_real_time_factor: float
 
@@ -214,6 +216,10 @@ def run_figures(
         "wall_seconds": wall_seconds,
         "real_time_factor": sim_seconds / wall_seconds if wall_seconds > 0 else float("inf"),
         "max_torque_ratio": torque_ratio,
+        # Time the arm touched itself or the table (0: the collision capsules never met).
+        "arm_contact_seconds": float(np.count_nonzero(traces.arm_contacts))
+        * sim_seconds
+        / max(1, traces.t.size - 1),
         "physics_rate_hz": physics_rate,
         "physics_real_time_factor": sim_seconds / physics_seconds,
     }

@@ -463,8 +463,8 @@ def _simulate(
 
     pose = [part.position_sensor, part.orientation_sensor]
     liquid = [part.com_sensor, part.velocity_sensor, part.angular_momentum_sensor]
-    sensors = physics.bind([*pose, *liquid, *scene.torque_sensors])
-    position, orientation, com, com_velocity, angular_momentum, *servo = (
+    sensors = physics.bind([scene.contact_sensor, *pose, *liquid, *scene.torque_sensors])
+    contacts, position, orientation, com, com_velocity, angular_momentum, *servo = (
         sensordata[:, a : a + n] for a, n in zip(sensors.adr, sensors.dim, strict=True)
     )
     robot = physics.bind(scene.joints)
@@ -497,6 +497,7 @@ def _simulate(
         joint_commands=q_ref,
         liquid_force=liquid_force,
         liquid_torque=liquid_torque,
+        arm_contacts=contacts[:, 0],
     )
     every = max(1, round(1.0 / (pose_rate * m.opt.timestep))) if pose_rate > 0 else 0
     bodies = _body_poses(m, t[::every], qpos[::every]) if every else None

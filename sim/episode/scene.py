@@ -29,6 +29,7 @@ class Scene:
         mjcf.Element
     ]  # whole actuator torque at each joint, gravcomp included [N m]
     robot: RobotDescription
+    contact_sensor: mjcf.Element  # contacts of the arm's geoms (itself, the table) found per step
 
     def set_joint_positions(self, q: np.ndarray) -> None:
         """Put the robot at joints q (n,) [rad] at rest, servos holding there, the liquid at rest."""
@@ -61,6 +62,13 @@ def build_scene(
         scene.sensor.add("jointactuatorfrc", name=f"{name}_torque", joint=joint)
         for name, joint in zip(robot.actuators, joints, strict=True)
     ]
+    # The arm's subtree (the glass on it has no contacts): a self-collision or a link on the table.
+    arm = joints[0].parent
+    while arm.parent.tag != "worldbody":
+        arm = arm.parent
+    contact_sensor = scene.sensor.add(
+        "contact", name="arm_contacts", subtree1=arm, data="found", num=1
+    )
     physics = mjcf.Physics.from_mjcf_model(scene)
     return Scene(
         mjcf_model=scene,
@@ -70,4 +78,5 @@ def build_scene(
         actuators=actuators,
         torque_sensors=torque_sensors,
         robot=robot,
+        contact_sensor=contact_sensor,
     )
