@@ -9,6 +9,7 @@ integrated exactly (Gauss-Legendre, exact for these polynomials) on the very sam
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from math import comb
 
@@ -71,14 +72,8 @@ class Profile:
     @classmethod
     def from_points(cls, points: npt.ArrayLike, smooth: bool = False) -> Profile:
         """The validated wall through ``points`` [[r, z], ...] [m]; raises InputError on bad geometry."""
-        pts = _check_points(points)
-        if not smooth:
-            pieces = tuple(pts[i : i + 2].copy() for i in range(len(pts) - 1))
-        else:
-            pieces = _smooth_pieces(pts)
-        profile = cls(pieces)
-        profile._check_curve()
-        return profile
+        pts = np.ascontiguousarray(_check_points(points), dtype=float)
+        return cls(_validated_pieces(pts.tobytes(), pts.shape[0], smooth))
 
     @property
     def bottom(self) -> np.ndarray:
@@ -242,3 +237,16 @@ def _smooth_pieces(pts: np.ndarray) -> tuple[np.ndarray, ...]:
         np.array([pts[i], pts[i] + m[i] * h[i] / 3, pts[i + 1] - m[i + 1] * h[i] / 3, pts[i + 1]])
         for i in range(len(h))
     )
+
+
+@functools.lru_cache(maxsize=32)
+def _validated_pieces(points: bytes, count: int, smooth: bool) -> tuple[np.ndarray, ...]:
+    """The checked wall pieces of ``count`` (r, z) points, once per content: an episode or a sweep
+    loads its glass again and again (the Martini profile's curve checks take 0.1-0.3 s)."""
+    pts = np.frombuffer(points).reshape(count, 2)
+    if not smooth:
+        pieces = tuple(pts[i : i + 2].copy() for i in range(len(pts) - 1))
+    else:
+        pieces = _smooth_pieces(pts.copy())
+    Profile(pieces)._check_curve()
+    return pieces

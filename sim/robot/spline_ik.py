@@ -30,7 +30,6 @@ import numpy.typing as npt
 from scipy.interpolate import make_interp_spline
 
 from sloshtray.sim.robot.ik_tracker import (
-    SOLVER,
     TOOL_SITE,
     JointTrajectory,
     check_tool_targets,
@@ -129,8 +128,7 @@ def _solve_knots(
             rotation_error = np.linalg.norm(data.site_xmat[site] - rotations[k].ravel())
             if position_error < _KNOT_TOLERANCE and rotation_error < np.sqrt(2) * _KNOT_TOLERANCE:
                 break
-            velocity = mink.solve_ik(configuration, [task], 1.0, SOLVER, limits=[])
-            configuration.integrate_inplace(velocity, 1.0)
+            configuration.integrate_inplace(_knot_step(configuration, [task]), 1.0)
         else:
             return None
         q[k] = configuration.q
@@ -142,10 +140,18 @@ def _settle_self_motion(configuration: mink.Configuration, tasks: list[mink.Task
     then follows from its target alone (smooth along the move), not from the extrapolated guess,
     whose self-motion the tool-only steps would keep and the extrapolation would amplify."""
     for _ in range(_KNOT_MAX_ITERATIONS):
-        velocity = mink.solve_ik(configuration, tasks, 1.0, SOLVER, limits=[])
+        velocity = _knot_step(configuration, tasks)
         configuration.integrate_inplace(velocity, 1.0)
         if np.linalg.norm(velocity) < _KNOT_TOLERANCE:
             return
+
+
+def _knot_step(configuration: mink.Configuration, tasks: list[mink.Task]) -> np.ndarray:
+    """One Gauss-Newton step of mink's IK problem (``build_ik``: its tasks' errors, Jacobians and
+    damping) at pseudo-time step 1. Without limits the QP is unconstrained, so its solution is
+    -H⁻¹c: the same step as ``solve_ik`` with a QP solver, at a third of the cost."""
+    problem = mink.build_ik(configuration, tasks, 1.0, limits=[])
+    return np.linalg.solve(problem.P, -problem.q)
 
 
 def _spline_trajectory(
