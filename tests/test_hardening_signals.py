@@ -15,12 +15,19 @@ from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.model_json import write_model
 
 
+def _default_ctrl_c() -> None:
+    """In the child before exec: Ctrl-C at its default, as in a terminal. A test run started in the
+    background inherits SIGINT ignored, and Python then never installs its handler."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(*words: str) -> subprocess.Popen:
     return subprocess.Popen(
         [sys.executable, "-m", "sloshtray", *words],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=_default_ctrl_c,
     )
 
 
@@ -51,7 +58,11 @@ def test_ctrl_c_before_main_is_quiet_and_exits_130():
         "time.sleep(30)\n"
     )
     process = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, timeout=60
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        preexec_fn=_default_ctrl_c,
     )
     assert process.returncode == 130
     assert process.stderr == "sloshtray: interrupted\n"
