@@ -195,6 +195,8 @@ def _csv(tmp_path, text):
             {"start": [0, 0, 0], "goal": [0.3, 0, 0], "duration": 1, "speed": 2},
             "unknown field 'speed'",
         ),
+        ({"start": [0, 0, 0], "goal": [0.3, 0, 0], "duration": 1, "yaw": [0, 1e300]}, "'yaw'"),
+        ({"start": [0, 0, 0], "goal": [0.3, 0, 0], "duration": 1, "yaw": ["a", 1]}, "'yaw'"),
     ],
 )
 def test_bad_task_fields(fields, words):
@@ -213,6 +215,15 @@ def test_bad_task_fields(fields, words):
 def test_bad_path_files(tmp_path, text, words):
     with pytest.raises(InputError, match=words):
         task_from_mapping(_csv(tmp_path, text), folder=tmp_path)
+
+
+def test_task_and_path_files_that_are_not_utf8_are_one_sentence(tmp_path):
+    (tmp_path / "t.toml").write_bytes(b"\xff\xfe duration = 1")
+    with pytest.raises(InputError, match="not valid TOML"):
+        load_task(str(tmp_path / "t.toml"))
+    (tmp_path / "p.csv").write_bytes(b"t,x,y,z\n0,0,0,0\n1,\xff,0,0\n")
+    with pytest.raises(InputError, match="not UTF-8"):
+        task_from_mapping({"path": "p.csv", "duration": 2.0}, folder=tmp_path)
 
 
 def test_too_short_for_the_tolerance(model):

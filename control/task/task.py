@@ -35,6 +35,7 @@ from sloshtray.errors import InputError
 from sloshtray.resources import asset_path
 
 DEFAULT_TOLERANCE = 0.005  # [m]
+MAX_YAW = 2 * np.pi  # [rad] each yaw angle of a task lies within one turn of zero
 _FIELDS = ("start", "goal", "yaw", "via", "path", "scale", "duration", "fastest", "tolerance")
 
 
@@ -83,9 +84,11 @@ def _positive(name: str, value: Any, unit: str) -> float:
 def read_path_csv(path: Path) -> np.ndarray:
     """The (x, y, z) samples (n, 3) of a t,x,y,z CSV (a header line allowed), its time checked."""
     try:
-        lines = path.read_text().splitlines()
+        lines = path.read_text(encoding="utf-8").splitlines()
     except OSError as error:
         raise InputError(f"The path file {str(path)!r} cannot be read: {error.strerror}.") from None
+    except UnicodeDecodeError as error:
+        raise InputError(f"The path file {str(path)!r} is not UTF-8 text ({error}).") from None
     rows = []
     for number, line in enumerate(lines, start=1):
         cells = [c.strip() for c in line.split(",")]
@@ -139,9 +142,15 @@ def task_from_mapping(
     tolerance = _positive("tolerance", fields.get("tolerance", DEFAULT_TOLERANCE), "m")
     yaw = fields.get("yaw")
     if yaw is not None:
-        values = np.asarray(yaw, dtype=float) if isinstance(yaw, list) else np.zeros(0)
-        if values.shape != (2,) or not np.all(np.isfinite(values)):
-            raise InputError(f"The task field 'yaw' must be two finite angles [rad], not {yaw!r}.")
+        numbers = isinstance(yaw, list) and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in yaw
+        )
+        values = np.asarray(yaw, dtype=float) if numbers else np.zeros(0)
+        if values.shape != (2,) or not np.all(np.abs(values) <= MAX_YAW):
+            raise InputError(
+                f"The task field 'yaw' must be two angles within ±{MAX_YAW:.4f} rad (one turn), "
+                f"not {yaw!r}."
+            )
         yaw = (float(values[0]), float(values[1]))
     if "path" in fields:
         if "via" in fields:
@@ -193,7 +202,7 @@ def load_task(spec: str) -> Task:
             f"The task {spec!r} is neither a file nor a preset ({', '.join(presets)})."
         )
     try:
-        fields = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as error:
+        fields = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
         raise InputError(f"The task file {str(path)!r} is not valid TOML: {error}.") from None
     return task_from_mapping(fields, path.stem, path.parent)
