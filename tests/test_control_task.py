@@ -118,6 +118,24 @@ def test_the_vertical_term_against_a_direct_integration(model):
     assert np.abs(angles[:, 0] - reference.y[0]).max() < 1e-6 * np.abs(reference.y[0]).max()
 
 
+def test_the_cruise_time_law_rests_at_both_ends_and_cruises_between(model):
+    """Cruise law: s from 0 to 1, derivatives 1..r zero at both ends, the even speed 1/(T − T_r)
+    between the ramps, s the integral of ṡ (trapezoid, against the closed form); a line planned on
+    it leaves the modes the tray controls (1 and 2 of 3) at rest at constant g, the container upright
+    does not."""
+    t = np.linspace(0.0, 2.0, 40001)
+    s = time_law(t, 2.0, 6, 8, ramp=0.25)
+    assert s[0, 0] == 0.0 and s[0, -1] == pytest.approx(1.0, abs=1e-14)
+    assert np.abs(s[1:7][:, [0, -1]]).max() == 0.0
+    assert np.allclose(s[1, (t > 0.5) & (t < 1.5)], 1.0 / 1.5, rtol=1e-14)
+    integral = np.concatenate([[0.0], np.cumsum(0.5 * (s[1, 1:] + s[1, :-1]) * np.diff(t))])
+    assert np.abs(integral - s[0]).max() < 1e-8
+    task = _line([0.0, 0.3, 0.25], [0.3, 0.3, 0.25], ramp=0.25)
+    tray = plan_task(model, task, sample_rate=RATE).summary
+    upright = plan_task(model, task, method="upright", sample_rate=RATE).summary
+    assert max(tray["residual_rad_constant_g"][:2]) < 1e-6 < 1e-3 < max(upright["residual_rad"][:2])
+
+
 def test_chain_rule_against_polynomial_composition():
     """Faà di Bruno on c(s(t)) against numpy's exact polynomial composition."""
     c = np.polynomial.Polynomial([0.1, -0.4, 0.7, 0.3])
@@ -197,6 +215,7 @@ def _csv(tmp_path, text):
         ),
         ({"start": [0, 0, 0], "goal": [0.3, 0, 0], "duration": 1, "yaw": [0, 1e300]}, "'yaw'"),
         ({"start": [0, 0, 0], "goal": [0.3, 0, 0], "duration": 1, "yaw": ["a", 1]}, "'yaw'"),
+        ({"start": [0, 0, 0], "goal": [0.3, 0, 0], "duration": 1, "ramp": 0.7}, "'ramp'"),
     ],
 )
 def test_bad_task_fields(fields, words):
@@ -284,6 +303,10 @@ def test_an_explicit_duration_overrides_the_task_files(tmp_path):
         task_from_arguments(
             parser.parse_args(["episode", "martini", "--task", "lift", "--start=0,0.3,0.2"])
         )
+    cruise = ["episode", "martini", "--task", "martini", "--ramp"]
+    assert task_from_arguments(parser.parse_args([*cruise, "0.25"])).ramp == 0.25
+    with pytest.raises(InputError, match="--ramp must be a fraction"):
+        task_from_arguments(parser.parse_args([*cruise, "0.7"]))
 
 
 @pytest.mark.parametrize(
@@ -303,6 +326,7 @@ def test_an_explicit_duration_overrides_the_task_files(tmp_path):
             "start = [0, 0.3, 0.25]\nvia = [[0.2, 0.3, 0.25]]\ngoal = [0.2, 0.5, 0.25]\nduration = 1.2",
             "too short for the tolerance",
         ),
+        ("start = [0, 0.3, 0.25]\ngoal = [0.2, 0.3, 0.25]\nduration = 1.0\nramp = 0", "'ramp'"),
     ],
 )
 def test_bad_task_files_exit_2_with_one_sentence_and_no_file(tmp_path, capsys, text, words):

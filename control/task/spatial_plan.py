@@ -290,7 +290,7 @@ def plan_task(
     t, end = sample_times(duration, sample_rate, hold)
     r = plan_design.zero_derivatives
     orders = plan_design.flat.order + 2 if plan_design.flat is not None else 4
-    s = time_law(t, duration, r, orders)
+    s = time_law(t, duration, r, orders, task.ramp)
     curve = compose(task.path.derivatives(s[0], orders), s)
     if plan_design.flat is None:
         origin, pivot = curve[:4].copy(), curve[:4].copy()

@@ -10,6 +10,8 @@ A TOML file (presets in ``assets/tasks/NAME.toml``, any path otherwise), or the 
     scale = 1.0                    # optional, with path: scale the path about its first point
     duration = 1.6                 # or: fastest = true
     tolerance = 0.005              # optional: container deviation allowed from the path [m]
+    ramp = 0.25                    # optional: the cruise time law, speed ramps of this fraction
+                                   # of the duration each (default: the polynomial (29) throughout)
 
 With ``path``, the path starts at ``start`` if given (it is translated there) and ``goal`` is its end.
 Every field is checked; a bad one stops with one sentence naming it (InputError).
@@ -36,7 +38,18 @@ from sloshtray.resources import asset_path
 
 DEFAULT_TOLERANCE = 0.005  # [m]
 MAX_YAW = 2 * np.pi  # [rad] each yaw angle of a task lies within one turn of zero
-_FIELDS = ("start", "goal", "yaw", "via", "path", "scale", "duration", "fastest", "tolerance")
+_FIELDS = (
+    "start",
+    "goal",
+    "yaw",
+    "via",
+    "path",
+    "scale",
+    "duration",
+    "fastest",
+    "tolerance",
+    "ramp",
+)
 
 
 @dataclass(frozen=True)
@@ -52,6 +65,7 @@ class Task:
     duration: float | None
     fastest: bool
     tolerance: float
+    ramp: float | None = None  # cruise time law: fraction of the duration per speed ramp
 
     @property
     def turn(self) -> float:
@@ -78,6 +92,15 @@ def _positive(name: str, value: Any, unit: str) -> float:
         )
     if value <= 0:
         raise InputError(f"The task field '{name}' must be positive, not {value!r} {unit}.")
+    return float(value)
+
+
+def check_ramp(name: str, value: Any) -> float:
+    """The cruise law's ramp fraction, 0 < ramp ≤ 1/2 (the two ramps fill the duration at 1/2)."""
+    if isinstance(value, bool) or not isinstance(value, int | float) or not 0 < value <= 0.5:
+        raise InputError(
+            f"{name} must be a fraction of the duration above 0 and at most 0.5, not {value!r}."
+        )
     return float(value)
 
 
@@ -140,6 +163,8 @@ def task_from_mapping(
         raise InputError("The task needs exactly one of 'duration' (seconds) or 'fastest = true'.")
     duration = None if fastest else _positive("duration", fields["duration"], "s")
     tolerance = _positive("tolerance", fields.get("tolerance", DEFAULT_TOLERANCE), "m")
+    ramp = fields.get("ramp")
+    ramp = None if ramp is None else check_ramp("The task field 'ramp'", ramp)
     yaw = fields.get("yaw")
     if yaw is not None:
         numbers = isinstance(yaw, list) and all(
@@ -168,7 +193,7 @@ def task_from_mapping(
                 "leave 'goal' out with a path."
             )
         return Task(
-            name, start, goal, yaw, np.zeros((0, 3)), geometric, duration, fastest, tolerance
+            name, start, goal, yaw, np.zeros((0, 3)), geometric, duration, fastest, tolerance, ramp
         )
     if "scale" in fields:
         raise InputError("The task field 'scale' applies to a 'path' only.")
@@ -184,7 +209,9 @@ def task_from_mapping(
     names = ["start"] + [f"via-point {k + 1}" for k in range(via.shape[0])] + ["goal"]
     if via.shape[0] or np.linalg.norm(goal - start) >= 1e-3 or yaw is None:
         check_polyline(points, names)
-    return Task(name, start, goal, yaw, via, through_points(points), duration, fastest, tolerance)
+    return Task(
+        name, start, goal, yaw, via, through_points(points), duration, fastest, tolerance, ramp
+    )
 
 
 def task_file(spec: str) -> Path:

@@ -3,7 +3,8 @@
 ``--task NAME|FILE`` reads a task file (see :mod:`.task`); ``--goal x,y,z`` (with ``--start``, and
 optionally ``--via``, ``--yaw``) or ``--path FILE`` build the same task from options, timed by
 ``--duration`` (or ``--fastest``). ``--tolerance`` [m] overrides the task's deviation tolerance;
-``--duration`` and ``--fastest`` override a task file's timing (its duration otherwise).
+``--duration`` and ``--fastest`` override a task file's timing (its duration otherwise); ``--ramp F``
+selects the cruise time law (speed ramps of that fraction of the duration each) for either.
 """
 
 from __future__ import annotations
@@ -51,21 +52,27 @@ def add_task_arguments(parser: argparse.ArgumentParser, *, with_start: bool) -> 
     group.add_argument(
         "--tolerance", type=float, help="deviation allowed from the path [m] (0.005)"
     )
+    group.add_argument(
+        "--ramp",
+        type=float,
+        help="cruise time law: speed ramps of this fraction of the duration (0-0.5]; "
+        "default: one polynomial (29)",
+    )
 
 
 def task_from_arguments(args: argparse.Namespace) -> Task | None:
     """The task the options ask for, or None for the straight line of --distance."""
     fields: dict[str, Any] = {}
-    for name in ("goal", "via", "yaw", "path", "tolerance"):
+    for name in ("goal", "via", "yaw", "path", "tolerance", "ramp"):
         if getattr(args, name) is not None:
             fields[name] = getattr(args, name)
     if args.task is not None:
-        if fields.keys() - {"tolerance"} or getattr(args, "start", None) is not None:
+        if fields.keys() - {"tolerance", "ramp"} or getattr(args, "start", None) is not None:
             raise InputError(
                 "Give the task either as --task FILE or as options (--start, --goal, --path, ...), "
                 "not both."
             )
-        from sloshtray.control.task.task import load_task
+        from sloshtray.control.task.task import check_ramp, load_task
 
         task = load_task(args.task)
         if "tolerance" in fields:
@@ -74,6 +81,8 @@ def task_from_arguments(args: argparse.Namespace) -> Task | None:
                     f"--tolerance must be a positive length [m], not {args.tolerance!r}."
                 )
             task = replace(task, tolerance=float(args.tolerance))
+        if "ramp" in fields:
+            task = replace(task, ramp=check_ramp("--ramp", args.ramp))
         if getattr(args, "fastest", False):
             return replace(task, duration=None, fastest=True)
         if args.duration is not None:
@@ -81,7 +90,9 @@ def task_from_arguments(args: argparse.Namespace) -> Task | None:
                 raise InputError(f"--duration must be a positive time [s], not {args.duration!r}.")
             return replace(task, duration=float(args.duration), fastest=False)
         return task
-    if not fields.keys() - {"tolerance"}:
+    if not fields.keys() - {"tolerance", "ramp"}:
+        if "ramp" in fields:
+            raise InputError("--ramp times a task; give --task FILE or --goal (or --path) with it.")
         return None
     if args.start is not None:
         fields["start"] = args.start

@@ -59,8 +59,9 @@ def elevation_figures(model, t, positions, rotations, duration) -> tuple[float, 
     return 1e3 * float(peak), 1e3 * float(residual)
 
 
-def compare(model, stem: str, scale: float) -> dict[str, float]:
-    """Theirs and ours of one path: duration, peak and residual [mm], our tilt and deviation."""
+def compare(model, stem: str, scale: float, ramp: float | None = None) -> dict[str, float]:
+    """Theirs and ours of one path: duration, peak and residual [mm], our tilt and deviation; ours
+    on the polynomial time law (29), or on the cruise law with speed ramps of ``ramp`` x T."""
     t, positions, rotations = read_trajectory(TRACES / f"{stem}_trajectory.csv")
     first, last = motion_window(t, positions, rotations)
     duration = float(t[last] - t[first])
@@ -83,6 +84,7 @@ def compare(model, stem: str, scale: float) -> dict[str, float]:
         duration,
         False,
         TOLERANCE,
+        ramp,
     )
     plan = plan_task(model, task, sample_rate=1.0 / dt, hold=hold)
     tr = plan.trajectory
@@ -106,6 +108,7 @@ def compare(model, stem: str, scale: float) -> dict[str, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scale", type=float, default=1.0)
+    parser.add_argument("--ramp", type=float, default=None, help="cruise time law ramp fraction")
     parser.add_argument("--stems", default=None, help="comma list (default: all six)")
     args = parser.parse_args()
     model = load_model("cylinder49")
@@ -121,7 +124,7 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|---|")
     for stem in stems:
         try:
-            r = compare(model, stem, args.scale)
+            r = compare(model, stem, args.scale, args.ramp)
         except InputError as error:
             print(f"| `{stem}` | not re-timed: {error} |", flush=True)
             continue
