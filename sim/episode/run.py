@@ -221,6 +221,13 @@ def check_joint_speeds(joints: JointTrajectory, robot: RobotDescription) -> floa
     return float(ratio[k, joint])
 
 
+_INVERSE_DYNAMICS_OFF = (
+    mujoco.mjtDisableBit.mjDSBL_CONTACT
+    | mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
+    | mujoco.mjtDisableBit.mjDSBL_SENSOR
+)
+
+
 def inverse_dynamics(
     scene: Scene, joints: JointTrajectory, trajectory: Trajectory | SpatialTrajectory
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -250,23 +257,29 @@ def inverse_dynamics(
     qpos[:, robot_q], qvel[:, robot_v], qacc[:, robot_v] = joints.q, joints.qd, qdd
     qpos[:, hinge_q], qvel[:, hinge_v] = angles, rates
     qacc[:, hinge_v] = angle_accelerations
-    # A sample equal to the previous one (the hold) has the previous sample's torques.
     repeated = np.zeros(joints.t.size, dtype=bool)
     repeated[1:] = (
         np.all(qpos[1:] == qpos[:-1], axis=1)
         & np.all(qvel[1:] == qvel[:-1], axis=1)
         & np.all(qacc[1:] == qacc[:-1], axis=1)
     )
-    torques = np.empty(joints.q.shape)
-    link_weights = np.empty(joints.q.shape)
-    for k in range(joints.t.size):
-        if repeated[k]:
-            torques[k], link_weights[k] = torques[k - 1], link_weights[k - 1]
-            continue
-        data.qpos, data.qvel, data.qacc = qpos[k], qvel[k], qacc[k]
-        mujoco.mj_inverse(m, data)
-        torques[k] = data.qfrc_inverse[robot_v]
-        link_weights[k] = data.qfrc_gravcomp[robot_v]
+    # One mj_inverse per distinct sample, with collision detection, constraints and sensors off:
+    # the reference motion touches nothing (the episode's contact sensor checks it), so they add
+    # nothing to the torques and cost 40 % of the call.
+    distinct = np.flatnonzero(~repeated)
+    forces = np.empty((distinct.size, 2, m.nv))
+    flags = m.opt.disableflags
+    m.opt.disableflags = flags | _INVERSE_DYNAMICS_OFF
+    try:
+        for row, k in enumerate(distinct):
+            data.qpos, data.qvel, data.qacc = qpos[k], qvel[k], qacc[k]
+            mujoco.mj_inverse(m, data)
+            forces[row, 0], forces[row, 1] = data.qfrc_inverse, data.qfrc_gravcomp
+    finally:
+        m.opt.disableflags = flags
+    # A repeated sample takes the last distinct sample's torques.
+    rows = np.cumsum(~repeated) - 1
+    torques, link_weights = forces[rows][:, 0, robot_v], forces[rows][:, 1, robot_v]
     return torques, link_weights
 
 
