@@ -12,13 +12,15 @@ import numpy as np
 import pytest
 
 from sloshtray.errors import InputError
+from sloshtray.sim.episode.run import reference_errors, resample, resample_rotations
 from sloshtray.sim.robot import dh
-from sloshtray.sim.robot.description import load_robot
+from sloshtray.sim.robot.description import bundled_robots, load_robot
 from sloshtray.sim.robot.ik_tracker import (
     JointTrajectory,
     build_ik_model,
     rotation_angle,
     solve_start_configuration,
+    tool_poses,
     track_tool_trajectory,
 )
 from sloshtray.sim.robot.servo import feedforward_ctrl, servo_gains
@@ -246,3 +248,52 @@ def test_servos_follow_the_ik_with_an_unknown_payload(trajectory: JointTrajector
     limits = model.actuator_forcerange[:, 1]
     peak = np.abs(torques).max(axis=0)
     assert np.all(peak < limits), dict(zip(JOINT_NAMES, peak, strict=True))
+
+
+def test_vectorised_kinematics_matches_mujoco_and_the_dh_table() -> None:
+    """The numpy forward kinematics of all rows at once against mj_kinematics row by row on every
+    bundled arm, and on the UR3e against its published DH table (an independent reference)."""
+    rng = np.random.default_rng(7)
+    for name in bundled_robots():
+        model = build_ik_model(DEFAULT_TOOL_POSITION, DEFAULT_TOOL_ROTATION, load_robot(name))
+        low, high = (
+            np.maximum(model.jnt_range[:, 0], -np.pi),
+            np.minimum(model.jnt_range[:, 1], np.pi),
+        )
+        q = rng.uniform(low, high, (40, model.nq))
+        positions, rotations = tool_poses(model, q)
+        data, site = mujoco.MjData(model), model.site("tool_site").id
+        for k, row in enumerate(q):
+            data.qpos[:] = row
+            mujoco.mj_kinematics(model, data)
+            np.testing.assert_allclose(positions[k], data.site_xpos[site], atol=1e-14)
+            np.testing.assert_allclose(rotations[k].ravel(), data.site_xmat[site], atol=1e-14)
+        if name == "ur3e":
+            reference = np.array([forward_kinematics(row) @ TOOL for row in q])
+            np.testing.assert_allclose(positions, reference[:, :3, 3], atol=1e-12)
+            np.testing.assert_allclose(rotations, reference[:, :3, :3], atol=1e-12)
+
+
+def test_servo_reference_between_samples_is_second_order(
+    ik_model: mujoco.MjModel, trajectory: JointTrajectory, line: tuple[np.ndarray, np.ndarray]
+) -> None:
+    """The episode's check at every physics step (4 per control sample): the servo reference, linear
+    in the joints, against the target, linear in the pose, differ by O(h²): doubling the control
+    period quadruples the error; at 2 ms it stays far below the episode's tracking error (~3e-5 m)."""
+    positions, rotations = line
+
+    def errors(every: int) -> tuple[float, float]:
+        t = DT * np.arange(positions.shape[0])[::every]
+        fine = np.linspace(0.0, t[-1], 4 * (t.size - 1) + 1)
+        return reference_errors(
+            ik_model,
+            resample(t, trajectory.q[::every], fine),
+            resample(t, positions[::every], fine),
+            resample_rotations(t, rotations[::every], fine),
+        )
+
+    (position, orientation), (position_2h, orientation_2h) = errors(1), errors(2)
+    assert 1e-8 < position < 2e-6
+    assert 3.5 < position_2h / position < 4.5
+    # The line keeps the tool's orientation: both chords keep it, up to the IK's own ~2e-10 rad.
+    assert max(orientation, orientation_2h) < 1e-9

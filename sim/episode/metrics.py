@@ -179,6 +179,8 @@ class EpisodeMetrics:
     max_lateral_rad: float
     max_tracking_error_mm: float
     max_orientation_error_mrad: float
+    max_reference_error_mm: float
+    max_reference_orientation_error_mrad: float
     max_joint_speed_ratio: float
     max_joint_speed: float
     embedding_rms: float
@@ -204,12 +206,16 @@ def run_figures(
     physics_rate: float,
     physics_seconds: float,
     wall_seconds: float,
+    reference_errors: tuple[float, float],
 ) -> dict[str, float]:
-    """The tracking, joint and timing figures of any episode (fields of :class:`EpisodeMetrics`)."""
+    """The tracking, joint and timing figures of any episode (fields of :class:`EpisodeMetrics`);
+    ``reference_errors`` [m, rad]: the servo reference's largest tool pose error (run.reference_errors)."""
     sim_seconds = float(traces.t[-1] - traces.t[0])
     return {
         "max_tracking_error_mm": 1e3 * float(position_errors(traces).max()),
         "max_orientation_error_mrad": 1e3 * float(orientation_errors(traces).max()),
+        "max_reference_error_mm": 1e3 * reference_errors[0],
+        "max_reference_orientation_error_mrad": 1e3 * reference_errors[1],
         "max_joint_speed_ratio": joint_speed_ratio,
         "max_joint_speed": float(np.abs(traces.joint_velocities).max()),
         "sim_seconds": sim_seconds,

@@ -3,8 +3,9 @@
 Lifecycle: build (glass part + the robot's scene) → IK (the plan's container poses become tool targets,
 mink tracks them; a plan beyond the robot's limits is refused with a sentence naming joint and time) →
 reset (the robot at the start configuration, settled under the payload with the pendulums at rest)
-→ per physics step: the servo reference interpolated from the IK samples, with velocity and
-model-based torque feed-forward → collect traces → metrics. The container pose handed to the robot is the planner's exact pose
+→ per physics step: the servo reference interpolated linearly from the IK samples, with velocity and
+model-based torque feed-forward → collect traces → metrics (with that reference's tool pose checked
+against the target at every physics step: :func:`reference_errors`). The container pose handed to the robot is the planner's exact pose
 (``Trajectory.container_origin``/``container_rotation``: pitch, tray lift, and at large pitch the
 horizontal path that keeps the linear design's forcing), placed on the task line.
 """
@@ -49,6 +50,8 @@ from sloshtray.sim.robot.ik_tracker import (
     JointTrajectory,
     build_ik_model,
     joint_trajectory_from_samples,
+    rotation_angles,
+    tool_poses,
 )
 from sloshtray.sim.robot.seeds import task_seed
 from sloshtray.sim.robot.servo import feedforward_ctrl, servo_gains
@@ -248,8 +251,8 @@ def inverse_dynamics(
     dt = float(joints.t[1] - joints.t[0])
     qdd = np.gradient(joints.qd, dt, axis=0)
     hinge_angles, hinge_rates = planned_hinges(trajectory)
-    angles = _resample(trajectory.t, hinge_angles, joints.t)
-    rates = _resample(trajectory.t, hinge_rates, joints.t)
+    angles = resample(trajectory.t, hinge_angles, joints.t)
+    rates = resample(trajectory.t, hinge_rates, joints.t)
     angle_accelerations = np.gradient(rates, dt, axis=0)
     qpos = np.tile(data.qpos, (joints.t.size, 1))
     qvel = np.zeros((joints.t.size, m.nv))
@@ -385,6 +388,9 @@ def run_episode(
     metrics_start = time.perf_counter()
     figures = run_figures(
         traces,
+        reference_errors=reference_errors(
+            setup.ik_model, traces.joint_commands, traces.target_position, traces.target_rotation
+        ),
         joint_speed_ratio=speed_ratio,
         torque_ratio=torque_ratio,
         physics_rate=substeps / dt,
@@ -422,6 +428,27 @@ def run_episode(
     return EpisodeResult(metrics, traces, joints, scene, bodies, timings)
 
 
+def reference_errors(
+    ik_model: mujoco.MjModel,
+    joint_commands: np.ndarray,
+    target_positions: np.ndarray,
+    target_rotations: np.ndarray,
+) -> tuple[float, float]:
+    """Largest position [m] and orientation [rad] error of the servo reference's tool pose against the
+    target, over every physics step (rows of the arguments).
+
+    The spline IK's bound (:class:`~sloshtray.sim.robot.spline_ik.SplineBound`) holds at the control
+    samples. Between them the servo reference is linear in the joints and the target linear in the
+    pose (``EpisodeTraces.target_*``): two chords of one path, O(h²) apart for the control period h
+    (to leading order s(h − s)/2 · J̇q̇ at s into the period: the joint chord's sag J q̈ against the
+    pose chord's p̈ = J q̈ + J̇q̇). The reference's tool pose (forward kinematics of the IK model, all
+    steps at once) is measured against the target at every physics step.
+    """
+    positions, rotations = tool_poses(ik_model, joint_commands)
+    position = np.linalg.norm(positions - target_positions, axis=1).max()
+    return float(position), float(rotation_angles(target_rotations, rotations).max())
+
+
 def rotation_matrices(quaternions: np.ndarray) -> np.ndarray:
     """Rotation matrices (T, 3, 3) of unit quaternions (T, 4) in MuJoCo's (w, x, y, z) order."""
     w, x, y, z = quaternions.T
@@ -457,11 +484,11 @@ def _simulate(
     steps = (joints.t.size - 1) * substeps
     rows = steps + 1
     t = m.opt.timestep * np.arange(rows)
-    q_ref = _resample(joints.t, joints.q, t)
+    q_ref = resample(joints.t, joints.q, t)
     control = np.zeros((rows, m.nu))
-    qd_ref = _resample(joints.t, joints.qd, t)
+    qd_ref = resample(joints.t, joints.qd, t)
     control[:, actuator_ids] = (
-        feedforward_ctrl(kp, kv, q_ref, qd_ref) + _resample(joints.t, torques, t) / kp
+        feedforward_ctrl(kp, kv, q_ref, qd_ref) + resample(joints.t, torques, t) / kp
     )
 
     state_spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
@@ -500,8 +527,8 @@ def _simulate(
         direction=np.asarray(direction, dtype=float),
         container_position=position,
         container_rotation=rotation,
-        target_position=_resample(joints.t, target_positions, t),
-        target_rotation=_resample_rotations(joints.t, target_rotations, t),
+        target_position=resample(joints.t, target_positions, t),
+        target_rotation=resample_rotations(joints.t, target_rotations, t),
         pendulum_angles=qpos[:, hinges_y.qposadr],
         pendulum_rates=qvel[:, hinges_y.dofadr],
         lateral_angles=qpos[:, hinges_x.qposadr],
@@ -517,14 +544,14 @@ def _simulate(
     return traces, bodies, float((np.abs(torques).max(axis=0) / force_limit).max())
 
 
-def _resample(t_in: np.ndarray, values: np.ndarray, t_out: np.ndarray) -> np.ndarray:
+def resample(t_in: np.ndarray, values: np.ndarray, t_out: np.ndarray) -> np.ndarray:
     """Linear interpolation of (T, k) samples to new times."""
     return np.column_stack([np.interp(t_out, t_in, values[:, j]) for j in range(values.shape[1])])
 
 
-def _resample_rotations(t_in: np.ndarray, rotations: np.ndarray, t_out: np.ndarray) -> np.ndarray:
+def resample_rotations(t_in: np.ndarray, rotations: np.ndarray, t_out: np.ndarray) -> np.ndarray:
     """Rotations at new times: elementwise linear interpolation, re-orthonormalised (small steps)."""
-    flat = _resample(t_in, rotations.reshape(-1, 9), t_out).reshape(-1, 3, 3)
+    flat = resample(t_in, rotations.reshape(-1, 9), t_out).reshape(-1, 3, 3)
     # The nearest rotation (polar factor) by Newton-Schulz steps X <- X (3I - XᵀX)/2, quadratically
     # convergent; a sample step's deviation from orthogonality is ~(rotation per sample)² ≪ 1.
     for _ in range(3):

@@ -29,6 +29,7 @@ import numpy as np
 import numpy.typing as npt
 
 from sloshtray.errors import InputError
+from sloshtray.sim.robot.chain_kinematics import site_poses
 from sloshtray.sim.robot.description import (
     HOME_KEYFRAME,
     SPEED_LIMIT_NUMERIC,
@@ -468,10 +469,13 @@ def joint_trajectory_from_samples(
 
 
 def tool_poses(ik_model: mujoco.MjModel, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Tool-site positions (T, 3) [m] and rotations (T, 3, 3) at joint rows q (T, nq); a row equal to
-    the previous one reuses its pose."""
-    data = mujoco.MjData(ik_model)
+    """Tool-site positions (T, 3) [m] and rotations (T, 3, 3) at joint rows q (T, nq): all rows at once
+    for an arm of hinges (:mod:`chain_kinematics`), else one ``mj_kinematics`` per distinct row."""
     site = ik_model.site(TOOL_SITE).id
+    poses = site_poses(ik_model, site, q)
+    if poses is not None:
+        return poses
+    data = mujoco.MjData(ik_model)
     changed = np.ones(q.shape[0], dtype=bool)
     changed[1:] = np.any(q[1:] != q[:-1], axis=1)
     poses = np.empty((q.shape[0], 12))

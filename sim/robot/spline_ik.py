@@ -12,6 +12,9 @@ then checked at every sample against its target: position and orientation errors
 the joint and the time. The spline's error is O(h⁶ q⁽⁶⁾) for knot spacing h: 2e-9 m and 2e-8 rad
 at the default 16 samples (32 ms) on the Martini maneuver, against 1.4e-11 m and 1.8e-10 rad for
 the full-rate tracker. Joint speeds are the central differences of the joints, as there.
+The bound is checked at every control sample (the samples of the targets); between them the episode's
+servo reference is linear in the joints, and the episode checks its tool pose at every physics step
+(:func:`sloshtray.sim.episode.run.reference_errors`).
 
 A redundant arm's knot first converges with its posture task beside the tool task, then on the tool
 alone: its self-motion is then a smooth function of the target. With the tool task alone the
