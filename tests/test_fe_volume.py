@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 from skfem import MeshTet
+from test_meshing import facet_nodes
 
 from sloshtray.errors import InputError
 from sloshtray.identification import analytic
@@ -12,6 +13,7 @@ from sloshtray.identification.fe.sloshing_modes import model_modes
 from sloshtray.identification.fe.sparse_modes import SparseModalBasis
 from sloshtray.identification.fe.volume import VolumeDiscretisation
 from sloshtray.identification.geometry.container import load_container
+from sloshtray.identification.geometry.meshing import volume_mesh
 
 
 def excited(fe: FEModel, count: int):
@@ -52,6 +54,29 @@ def test_cylinder_3d_frequencies_converge_to_bessel_on_graded_meshes():
     assert np.all(e_fine < [3e-4, 3e-3])
     assert np.all(e_coarse / e_fine > 4)
     assert fine.volume == pytest.approx(np.pi * 0.04**2 * 0.05, rel=1e-4)
+
+
+def test_a_smooth_profile_of_hundreds_of_points_meshes_in_3d(tmp_path):
+    # The wine glass's spline sampled at 241 points and splined again (240 pieces): gmsh gets the
+    # wetted wall as one exact B-spline (it failed on 166 thin revolved patches). Every wall node of a
+    # coarse 3-D mesh lies on the spline, and its first sloshing frequency is the axisymmetric one.
+    points = load_container("wineglass").profile.sample(48)
+    rows = ", ".join(f"[{float(r)!r}, {float(z - points[0, 1])!r}]" for r, z in points)
+    toml = tmp_path / "wineglass241.toml"
+    toml.write_text(
+        f'name = "w"\nkind = "axisymmetric"\nsmooth = true\nprofile = [{rows}]\n'
+        "fill_height = 0.044\n"
+    )
+    glass = load_container(toml)
+    assert len(points) == 241 and len(glass.wetted_profile.pieces) > 100
+    mesh = volume_mesh(glass, 0.008, half=True)
+    x, y, z = facet_nodes(mesh, "wall")
+    wall = glass.wetted_profile.sample(64)  # (r, z) rising along the wall
+    assert np.abs(np.hypot(x, y) - np.interp(z, wall[:, 1], wall[:, 0])).max() < 1e-8
+    fe = FEModel(VolumeDiscretisation.of_mesh(mesh, half=True), kind="3d", half=True)
+    first = excited(fe, 6)[0].omega
+    reference = excited(build_fe_model(glass, "axisymmetric", mesh_size=0.004), 3)[0].omega
+    assert first == pytest.approx(reference, rel=1e-3)
 
 
 def tensor_box(half: bool) -> FEModel:

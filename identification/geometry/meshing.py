@@ -14,17 +14,22 @@ container and size give the same mesh.
 
 from __future__ import annotations
 
+import itertools
 import math
 import warnings
+from collections.abc import Callable
 from contextlib import AbstractContextManager
 
 import gmsh
 import numpy as np
+from scipy.interpolate import BSpline
+from scipy.sparse.linalg import spsolve
 from skfem import MeshTet2, MeshTri2
 
 from sloshtray.errors import InputError, SloshtrayError
 from sloshtray.identification.geometry.container import Container
 from sloshtray.identification.geometry.gmsh_session import gmsh_model
+from sloshtray.identification.geometry.profile import bezier_points
 from sloshtray.identification.geometry.surface_cut import half_body
 from sloshtray.identification.geometry.surface_mesh import SurfaceMesh
 from sloshtray.sizes import check_memory
@@ -45,6 +50,13 @@ MAX_GROWTH = 4.0
 # A mesh container's surface is split into patches where neighbouring triangles meet at more than this
 # angle; the free surface must be one of them (gmsh remeshes each patch on its own parametrisation).
 SHARP_EDGE_DEGREES = 20.0
+SMOOTH_JOINT_TOLERANCE = 1e-9
+"""Sine of the angle below which two wall pieces join tangentially (a smooth spline's joins are G1 to
+rounding) and are handed to gmsh as one curve when short (SHORT_PIECE_FRACTION)."""
+SHORT_PIECE_FRACTION = 0.1
+"""A wall piece shorter than this fraction of the element size is merged with its tangent neighbours
+(a spline through hundreds of points); longer pieces keep their own curve, whose end nodes follow the
+wall more closely on coarse meshes (the Martini glass's volume at 30 mm: 1.2e-3 off, merged 4.0e-3)."""
 
 _TRIANGLE6, _TETRA10 = 9, 11
 # gmsh numbers the last two edges of a 10-node tetrahedron (2-3, 1-3) the other way round from
@@ -91,7 +103,7 @@ def meridian_mesh(container: Container, mesh_size: float | None = None) -> MeshT
         )
     size = _checked_size(mesh_size, container, "meridian")
     with _gmsh_model(size):
-        _add_meridian_surface(container, plane="xy")
+        _add_meridian_surface(container, plane="xy", size=size)
         gmsh.model.occ.synchronize()
         return _generate(dim=2, half=False, size=size)
 
@@ -118,7 +130,7 @@ def volume_mesh(
         _grade_with_depth(size, slope)
         occ = gmsh.model.occ
         if container.kind == "axisymmetric":
-            surface = _add_meridian_surface(container, plane="xz")
+            surface = _add_meridian_surface(container, plane="xz", size=size)
             occ.revolve([(2, surface)], 0, 0, 0, 0, 0, 1, math.pi if half else 2 * math.pi)
             if not half:  # a full turn leaves the meridian face as a stray seam face: drop it
                 occ.remove([(2, surface)], recursive=True)
@@ -241,8 +253,9 @@ def _gmsh_model(size: float, graded: bool = False) -> AbstractContextManager[Non
     )
 
 
-def _add_meridian_surface(container: Container, plane: str) -> int:
-    """The meridian section as an OCC plane surface, in the xy plane (2-D) or the xz plane (3-D)."""
+def _add_meridian_surface(container: Container, plane: str, size: float) -> int:
+    """The meridian section as an OCC plane surface, in the xy plane (2-D) or the xz plane (3-D);
+    tangent wall pieces far shorter than the element size ``size`` as one curve."""
     occ = gmsh.model.occ
 
     def point(r: float, z: float) -> int:
@@ -251,18 +264,84 @@ def _add_meridian_surface(container: Container, plane: str) -> int:
     pieces = container.wetted_profile.pieces
     bottom = point(*pieces[0][0])
     start, curves = bottom, []
-    for piece in pieces:
-        end = point(*piece[-1])
-        if len(piece) == 2:
+    for run in _smooth_runs(pieces, size):
+        end = point(*run[-1][-1])
+        if len(run) > 1:
+            curves.append(_add_bezier_chain(run, start, end, point))
+        elif len(run[0]) == 2:
             curves.append(occ.addLine(start, end))
         else:
-            inner = [point(*c) for c in piece[1:-1]]
+            inner = [point(*c) for c in run[0][1:-1]]
             curves.append(occ.addBezier([start, *inner, end]))
         start = end
     centre = point(0.0, 0.0)
     curves.append(occ.addLine(start, centre))
     curves.append(occ.addLine(centre, bottom))
     return occ.addPlaneSurface([occ.addCurveLoop(curves)])
+
+
+def _smooth_runs(pieces: tuple[np.ndarray, ...], size: float) -> list[list[np.ndarray]]:
+    """The wall pieces in runs: a piece shorter than SHORT_PIECE_FRACTION x ``size`` joins its
+    neighbour of the same degree where they meet tangentially (curved pieces: G1 to
+    SMOOTH_JOINT_TOLERANCE) or, straight ones, at less than SHARP_EDGE_DEGREES (a polyline through
+    hundreds of points; the mesh cannot follow kinks far below its element size anyway).
+
+    A revolved wall becomes one gmsh surface per curve: hundreds of pieces would give hundreds of
+    thin patches (each edge a mesh line, far below the element size), which the 3-D mesher fails on.
+    """
+    runs = [[pieces[0]]]
+    for piece in pieces[1:]:
+        last = runs[-1][-1]
+        before, after = last[-1] - last[-2], piece[1] - piece[0]
+        sine = abs(before[0] * after[1] - before[1] * after[0]) / (
+            np.linalg.norm(before) * np.linalg.norm(after)
+        )
+        allowed = (
+            SMOOTH_JOINT_TOLERANCE if len(piece) > 2 else math.sin(math.radians(SHARP_EDGE_DEGREES))
+        )
+        short = min(np.linalg.norm(last[-1] - last[0]), np.linalg.norm(piece[-1] - piece[0])) < (
+            SHORT_PIECE_FRACTION * size
+        )
+        if short and len(piece) == len(last) and float(before @ after) > 0 and sine <= allowed:
+            runs[-1].append(piece)
+        else:
+            runs.append([piece])
+    return runs
+
+
+def _add_bezier_chain(
+    run: list[np.ndarray], start: int, end: int, point: Callable[[float, float], int]
+) -> int:
+    """Bézier pieces of one degree k that join C^(k−1) (a spline) as one exact OCC B-spline with
+    simple knots: each piece's parameter length from the tangent match at its joins, the poles by
+    least squares on the pieces' own points (exact to rounding; checked)."""
+    degree = len(run[0]) - 1
+    lengths = [1.0]
+    for before, after in itertools.pairwise(run):
+        lengths.append(
+            lengths[-1]
+            * np.linalg.norm(after[1] - after[0])
+            / np.linalg.norm(before[-1] - before[-2])
+        )
+    breaks = np.cumsum([0.0, *lengths]) / sum(lengths)
+    knots = np.concatenate([[0.0] * degree, breaks, [1.0] * degree])
+    t = np.linspace(0.0, 1.0, degree + 3)
+    u = np.concatenate([a + (b - a) * t for a, b in itertools.pairwise(breaks)])
+    xy = np.vstack([bezier_points(piece, t) for piece in run])
+    design = BSpline.design_matrix(np.clip(u, 0.0, 1.0), knots, degree).tocsc()
+    poles = spsolve((design.T @ design).tocsc(), design.T @ xy)  # banded normal equations
+    scale = float(np.ptp(xy, axis=0).max())
+    if np.abs(design @ poles - xy).max() > 1e-9 * scale:
+        raise SloshtrayError(
+            "the merged wall pieces are not one spline (their joins are not C^(k−1))"
+        )
+    tags = [start, *(point(*c) for c in poles[1:-1]), end]
+    return gmsh.model.occ.addBSpline(
+        tags,
+        degree=degree,
+        knots=list(breaks),
+        multiplicities=[degree + 1, *([1] * (len(run) - 1)), degree + 1],
+    )
 
 
 def _add_discrete_body(surface: SurfaceMesh) -> None:
@@ -287,6 +366,11 @@ def _generate(dim: int, half: bool, size: float) -> MeshTri2 | MeshTet2:
     xyz = coords.reshape(-1, 3)
     etype, per_element, vertices = (_TRIANGLE6, 6, 3) if dim == 2 else (_TETRA10, 10, 4)
     element_tags, element_nodes = gmsh.model.mesh.getElementsByType(etype)
+    if len(element_tags) == 0:
+        raise InputError(
+            f"gmsh made no {'triangles' if dim == 2 else 'tetrahedra'} of the liquid body with "
+            f"mesh_size = {size:g} m; try another mesh_size"
+        )
     inverted = int(np.sum(gmsh.model.mesh.getElementQualities(element_tags, "minDetJac") <= 0))
     if inverted:
         raise InputError(

@@ -53,11 +53,17 @@ def bezier_split(control: np.ndarray, t: float) -> np.ndarray:
 def _component_minimum(values: np.ndarray) -> float:
     """Exact minimum over t ∈ [0, 1] of the scalar Bézier polynomial with coefficients ``values``."""
     k = len(values) - 1
-    t = Polynomial([0.0, 1.0])
-    poly = sum(v * comb(k, i) * t**i * (1 - t) ** (k - i) for i, v in enumerate(values))
+    # power-basis coefficients (lowest first): c_j = Σ_i v_i C(k, i) C(k − i, j − i) (−1)^(j − i)
+    coefficients = np.array(
+        [
+            sum(values[i] * comb(k, i) * comb(k - i, j - i) * (-1) ** (j - i) for i in range(j + 1))
+            for j in range(k + 1)
+        ]
+    )
+    poly = Polynomial(coefficients)
     roots = poly.deriv().roots() if k > 1 else np.array([])
     inner = [r.real for r in roots if abs(r.imag) < 1e-12 and 0.0 < r.real < 1.0]
-    return float(min(poly(x) for x in [0.0, 1.0, *inner]))
+    return float(min(poly(np.array([0.0, 1.0, *inner]))))
 
 
 @dataclass(frozen=True, eq=False)
