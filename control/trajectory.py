@@ -22,6 +22,7 @@ from sloshtray.control.large_pitch import compensated_origin, lateral_specific_f
 from sloshtray.errors import InputError
 from sloshtray.files import atomic_output, csv_header
 from sloshtray.identification.pendulum_model import DEFAULT_GRAVITY
+from sloshtray.rotations import rotations_about
 
 CSV_COLUMNS = ("t", "x_P", "xd_P", "xdd_P", "phi", "phid", "phidd", "x_O", "z_O")
 """The columns ``read_csv`` needs (``write_csv`` writes them, with the pendulum angles phi_i)."""
@@ -88,10 +89,7 @@ class Trajectory:
 
     def container_rotation(self) -> np.ndarray:
         """Orientation (T, 3, 3) of the container frame in the world: rotation by φ about the pitch axis."""
-        k = self._axis
-        K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-        s, c = np.sin(self.phi)[:, None, None], np.cos(self.phi)[:, None, None]
-        return np.eye(3) + s * K + (1 - c) * (K @ K)  # Rodrigues
+        return rotations_about(self._axis, self.phi)
 
     def write_csv(self, path: str | os.PathLike[str]) -> None:
         """The DESIGN.md trajectory CSV: t, x_P, xd_P, xdd_P, phi, phid, phidd, phi_1..phi_N, then the

@@ -12,13 +12,13 @@ import numpy as np
 import pytest
 
 from sloshtray.errors import InputError
+from sloshtray.rotations import rotation_angle
 from sloshtray.sim.episode.run import reference_errors, resample, resample_rotations
 from sloshtray.sim.robot import dh
 from sloshtray.sim.robot.description import bundled_robots, load_robot
 from sloshtray.sim.robot.ik_tracker import (
     JointTrajectory,
     build_ik_model,
-    rotation_angle,
     solve_start_configuration,
     tool_poses,
     track_tool_trajectory,

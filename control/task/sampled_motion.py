@@ -16,6 +16,7 @@ import numpy.typing as npt
 
 from sloshtray.control.pendulum_response import pendulum_response
 from sloshtray.identification.pendulum_model import PendulumModel
+from sloshtray.rotations import tilt_rotations_world_container
 
 
 def second_difference(values: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -30,14 +31,9 @@ def second_difference(values: np.ndarray, t: np.ndarray) -> np.ndarray:
 def tilt_frames(rotation: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The tilt R_t (T, 3, 3) and the yaw ψ (T,) [rad] of container frames R = R_t Rz(ψ) (T, 3, 3).
 
-    R_t = I + [v]× + [v]×²/(1 + a_z), v = e_z × a, a = R e_z.
+    R_t turns about e_z × a by the angle between e_z and the glass axis a = R e_z.
     """
-    a = rotation[:, :, 2]
-    v = np.column_stack([-a[:, 1], a[:, 0], np.zeros(len(a))])
-    skew = np.zeros_like(rotation)
-    skew[:, 0, 2], skew[:, 1, 2] = v[:, 1], -v[:, 0]
-    skew[:, 2, 0], skew[:, 2, 1] = -v[:, 1], v[:, 0]
-    tilt = np.eye(3) + skew + skew @ skew / (1.0 + a[:, 2])[:, None, None]
+    tilt = tilt_rotations_world_container(rotation[:, :, 2])
     yawed = np.einsum("tji,tjk->tik", tilt, rotation)
     return tilt, np.arctan2(yawed[:, 1, 0], yawed[:, 0, 0])
 

@@ -3,7 +3,7 @@
 The part's root frame is the flange (z along the flange normal); attach it at the robot's
 ``attachment_site``. Inside it one body is the container, placed at the container frame (z up along
 the glass axis, origin at the undisturbed free surface, DESIGN.md) ``flange_offset`` along the flange
-normal, turned by Rx(π) so that the glass stands upright under a flange that points down:
+normal, turned by R_flange_container = Rx(π) (:mod:`sloshtray.rotations`) so that the glass stands upright under a flange that points down:
 
 - ``glass``: the rigid bracket (box geoms carrying ``bracket_mass``) and the glass (a revolved mesh
   with a wall thickness, plus stem and foot cylinders; mass and inertia from glass density and volume);
@@ -33,10 +33,9 @@ from dm_control import mjcf
 from sloshtray.defaults import WALL_THICKNESS
 from sloshtray.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
+from sloshtray.rotations import QUAT_WXYZ_FLANGE_CONTAINER, R_FLANGE_CONTAINER
 from sloshtray.sim.episode.glass_mesh import check_profile, glass_mesh
 
-# Rx(π) as a MuJoCo quaternion (w, x, y, z): container z = −flange z, container x = flange x.
-FLANGE_TO_CONTAINER_QUAT = (0.0, 1.0, 0.0, 0.0)
 # Radius of gyration of the "point" masses [m]: MuJoCo needs a positive inertia on moving bodies;
 # 1e-5 m adds m·1e-10 kg m² against m l² ≈ m·1e-4 kg m² (a relative 1e-6 on the frequency).
 POINT_MASS_GYRATION = 1e-5
@@ -126,8 +125,8 @@ class GlassPart:
 
     @property
     def tool_rotation(self) -> np.ndarray:
-        """Rotation matrix flange frame → container frame, Rx(π)."""
-        return np.diag([1.0, -1.0, -1.0])
+        """R_flange_container: the container frame in the flange frame (``rotations``, Rx(π))."""
+        return R_FLANGE_CONTAINER.copy()
 
 
 def _add_bracket(
@@ -178,7 +177,7 @@ def build_glass_part(
     root = mjcf.RootElement(model="glass")
     root.compiler.angle = "radian"
     glass = root.worldbody.add(
-        "body", name="glass", pos=(0.0, 0.0, options.flange_offset), quat=FLANGE_TO_CONTAINER_QUAT
+        "body", name="glass", pos=(0.0, 0.0, options.flange_offset), quat=QUAT_WXYZ_FLANGE_CONTAINER
     )
     wall = glass_mesh(profile, options.wall_thickness, options.segments)
     root.asset.add("mesh", name="bowl", file=mjcf.Asset(wall.to_msh(), ".msh"), inertia="exact")

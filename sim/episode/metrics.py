@@ -19,6 +19,7 @@ from sloshtray.control.slosh_measures import amplitude, first_mode_period, peak_
 from sloshtray.control.task.sampled_motion import second_difference
 from sloshtray.identification.pendulum_model import PendulumModel
 from sloshtray.records import record_of
+from sloshtray.rotations import rotation_angles
 
 
 @dataclass(frozen=True)
@@ -121,9 +122,7 @@ def position_errors(traces: EpisodeTraces) -> np.ndarray:
 
 def orientation_errors(traces: EpisodeTraces) -> np.ndarray:
     """Rotation angle [rad] between the container's actual and target orientation at every sample."""
-    relative = np.einsum("tji,tjk->tik", traces.target_rotation, traces.container_rotation)
-    cosine = (np.trace(relative, axis1=1, axis2=2) - 1.0) / 2.0
-    return np.arccos(np.clip(cosine, -1.0, 1.0))
+    return rotation_angles(traces.target_rotation, traces.container_rotation)
 
 
 def surface_elevation(model: PendulumModel, traces: EpisodeTraces) -> np.ndarray:

@@ -28,6 +28,7 @@ from sloshtray.control.trajectory import Trajectory
 from sloshtray.defaults import PHYSICS_RATE
 from sloshtray.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
+from sloshtray.rotations import matrices_from_wxyz, rotation_angles
 from sloshtray.sim.episode.glass_part import (
     GlassOptions,
     GlassPart,
@@ -50,7 +51,6 @@ from sloshtray.sim.robot.ik_tracker import (
     JointTrajectory,
     build_ik_model,
     joint_trajectory_from_samples,
-    rotation_angles,
     tool_poses,
 )
 from sloshtray.sim.robot.seeds import task_seed
@@ -449,18 +449,6 @@ def reference_errors(
     return float(position), float(rotation_angles(target_rotations, rotations).max())
 
 
-def rotation_matrices(quaternions: np.ndarray) -> np.ndarray:
-    """Rotation matrices (T, 3, 3) of unit quaternions (T, 4) in MuJoCo's (w, x, y, z) order."""
-    w, x, y, z = quaternions.T
-    return np.stack(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-        ]
-    ).transpose(2, 0, 1)
-
-
 def _simulate(
     scene: Scene,
     joints: JointTrajectory,
@@ -509,7 +497,7 @@ def _simulate(
     )
     robot = physics.bind(scene.joints)
     hinges_y, hinges_x = physics.bind(part.hinges_y), physics.bind(part.hinges_x)
-    rotation = rotation_matrices(orientation)
+    rotation = matrices_from_wxyz(orientation)
     torques = np.hstack(servo)
     force_limit = scene.robot.max_torque
     flange = position - rotation @ (part.tool_rotation.T @ part.tool_position)

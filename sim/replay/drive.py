@@ -39,6 +39,7 @@ from scipy.spatial.transform import Rotation
 from sloshtray.control.pendulum_response import pendulum_response
 from sloshtray.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
+from sloshtray.rotations import E_Z, tilt_rotvecs
 from sloshtray.sim.replay.measured_trace import MeasuredTrace
 
 DEFAULT_HOLD = 30.0  # [s] the final pose is held this long after the trajectory ends
@@ -109,12 +110,8 @@ def held(trace: MeasuredTrace, hold: float) -> tuple[np.ndarray, np.ndarray, np.
 
 def swing_frame(quaternion: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Rotation vector (T, 3) of the swing (tilt of the axis, no twist) and its matrices (T, 3, 3)."""
-    axis = Rotation.from_quat(quaternion).apply([0.0, 0.0, 1.0])  # scalar-last, as in the files
-    cross = np.cross([0.0, 0.0, 1.0], axis)
-    sine = np.linalg.norm(cross, axis=1)
-    angle = np.arctan2(sine, axis[:, 2])
-    direction = np.divide(cross, sine[:, None], out=np.zeros_like(cross), where=sine[:, None] > 0)
-    rotvec = direction * angle[:, None]
+    axis = Rotation.from_quat(quaternion).apply(E_Z)  # scalar-last, as in the files
+    rotvec = tilt_rotvecs(axis)
     return rotvec, Rotation.from_rotvec(rotvec).as_matrix()
 
 

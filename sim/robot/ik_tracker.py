@@ -29,6 +29,12 @@ import numpy as np
 import numpy.typing as npt
 
 from sloshtray.errors import InputError
+from sloshtray.rotations import (
+    matrices_from_wxyz,
+    rotation_angle,
+    rotation_angles,
+    wxyz_from_matrix,
+)
 from sloshtray.sim.robot.chain_kinematics import site_poses
 from sloshtray.sim.robot.description import (
     HOME_KEYFRAME,
@@ -98,26 +104,6 @@ class SampleVelocityLimit(mink.VelocityLimit):
         )
 
 
-def rotation_angles(rotations_a: np.ndarray, rotations_b: np.ndarray) -> np.ndarray:
-    """Angles (T,) [rad] of the rotations between orientations (T, 3, 3), accurate near zero."""
-    relative = np.swapaxes(rotations_a, -1, -2) @ rotations_b
-    axis_part = 0.5 * np.stack(
-        [
-            relative[..., 2, 1] - relative[..., 1, 2],
-            relative[..., 0, 2] - relative[..., 2, 0],
-            relative[..., 1, 0] - relative[..., 0, 1],
-        ],
-        axis=-1,
-    )
-    cosine = 0.5 * (np.trace(relative, axis1=-2, axis2=-1) - 1.0)
-    return np.arctan2(np.linalg.norm(axis_part, axis=-1), cosine)
-
-
-def rotation_angle(rotation_a: np.ndarray, rotation_b: np.ndarray) -> float:
-    """Angle of the rotation between two orientations (3, 3) [rad], accurate near zero."""
-    return float(rotation_angles(rotation_a, rotation_b))
-
-
 def joint_speed_limits(model: mujoco.MjModel) -> np.ndarray:
     """The joint speed limits of an IK model (its custom numeric), (n,) [rad/s]."""
     return np.array(model.numeric(SPEED_LIMIT_NUMERIC).data, dtype=float)
@@ -145,7 +131,7 @@ def build_ik_model(
 
     Args:
         tool_position: Tool-site origin in the flange frame (the robot's flange site), (3,) [m].
-        tool_rotation: Tool-site axes in the flange frame (tool-to-flange rotation), (3, 3).
+        tool_rotation: R_flange_tool, the tool-site axes in the flange frame (``rotations``), (3, 3).
         robot: The arm (default: the default robot).
     """
     robot = robot or load_robot()
@@ -157,13 +143,11 @@ def build_ik_model(
         )
     spec = _arm_spec(robot)
     flange = spec.site(robot.flange_site)
-    flange_rotation = np.zeros(9)
-    mujoco.mju_quat2Mat(flange_rotation, flange.quat)
-    flange_rotation = flange_rotation.reshape(3, 3)
-    quat = np.zeros(4)
-    mujoco.mju_mat2Quat(quat, (flange_rotation @ rotation).ravel())
+    flange_rotation = matrices_from_wxyz(flange.quat)
     spec.body(robot.flange_body).add_site(
-        name=TOOL_SITE, pos=flange.pos + flange_rotation @ position, quat=quat
+        name=TOOL_SITE,
+        pos=flange.pos + flange_rotation @ position,
+        quat=wxyz_from_matrix(flange_rotation @ rotation),
     )
     return spec.compile()
 

@@ -17,13 +17,14 @@ import numpy as np
 import numpy.typing as npt
 
 from sloshtray.errors import InputError
+from sloshtray.rotations import R_FLANGE_CONTAINER
 from sloshtray.sim.robot.description import RobotDescription, load_robot
 from sloshtray.sim.robot.ik_tracker import build_ik_model, robot_label, solve_start_configuration
 
-# Container frame in the flange frame: 0.12 m along the flange normal, z axis flipped (up when the
-# flange points down), x axis kept. Rx(π).
+# The container origin in the flange frame, 0.12 m along the flange normal, and the container frame
+# in the flange frame, R_flange_container = Rx(π) (see sloshtray.rotations).
 DEFAULT_TOOL_POSITION = np.array([0.0, 0.0, 0.12])
-DEFAULT_TOOL_ROTATION = np.diag([1.0, -1.0, -1.0])
+DEFAULT_TOOL_ROTATION = R_FLANGE_CONTAINER
 DEFAULT_DISTANCE = 0.45
 # Points along the line at which the reachability check solves the IK.
 _REACH_SAMPLES = 19
