@@ -5,6 +5,7 @@ small settings so the file stays fast.
 """
 
 import ast
+import re
 import runpy
 import sys
 from pathlib import Path
@@ -14,6 +15,7 @@ import pytest
 import sloshtray
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+README = EXAMPLES.parent / "README.md"
 
 
 @pytest.fixture
@@ -40,17 +42,53 @@ def test_examples_use_only_public_names(path):
                 assert node.attr in sloshtray.__all__ or node.attr == "__file__", node.attr
 
 
-def test_martini_chain_reproduces_the_readme_plan_column(run_example):
+def _numbers(cell: str) -> list[str]:
+    """The numbers written in a table cell, as written ("0.0065 / 0.18" -> ["0.0065", "0.18"])."""
+    return re.findall(r"\d+(?:\.\d+)?(?:e-?\d+)?", cell)
+
+
+def _last_digit(number: str) -> float:
+    """One unit of the last digit written: "0.190" -> 0.001, "2.5e-4" -> 1e-5, "16.5" -> 0.1."""
+    mantissa, _, exponent = number.partition("e")
+    decimals = len(mantissa.partition(".")[2])
+    return 10.0 ** (int(exponent or 0) - decimals)
+
+
+def _table(lines: list[str], header_rows: int = 0) -> dict[str, list[str]]:
+    """Markdown table rows by the method in the first cell (backticks and notes dropped)."""
     rows = {}
-    for line in run_example("martini_chain.py", "--plan-only").splitlines()[2:]:
-        cells = [c.strip() for c in line.strip("|").split("|")]
-        rows[cells[0]] = cells
-    # README "Results on the Martini glass": L_T and the linear check's residual Δη [mm].
-    assert rows["tray"][1] == "32.8" and rows["tray-untuned"][1] == "15.6"
-    expected = {"tray": 2.5e-4, "upright": 2.08, "zv": 2.6e-3, "zvd": 4.9e-3, "waiter": 1.05}
-    expected["tray-untuned"] = 0.48
-    for method, value in expected.items():
-        assert float(rows[method][2]) == pytest.approx(value, rel=0.02), method
+    for line in lines[header_rows:]:
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        rows[cells[0].strip("`").split("`")[0].strip()] = cells[1:]
+    return rows
+
+
+def readme_martini_table() -> dict[str, list[str]]:
+    """README "Results on the Martini glass": method -> L_T, linear check, MuJoCo, FE cells."""
+    section = README.read_text().split("## Results on the Martini glass", 1)[1]
+    lines = [line for line in section.split("\n\n")[2].splitlines() if line.startswith("| `")]
+    return _table(lines)
+
+
+def test_martini_chain_reproduces_the_readme_table(run_example):
+    # Every plan column, and the MuJoCo column of the paper's tray row (one short episode; the FE
+    # transient column is the validate command's, left out here for time).
+    out = run_example("martini_chain.py", "--simulate", "tray", "--no-fe")
+    produced, readme = _table(out.splitlines(), header_rows=2), readme_martini_table()
+    assert set(produced) == set(readme)
+    checked = [(method, column) for method in readme for column in (0, 1)] + [("tray", 2)]
+    for method, column in checked:
+        written = _numbers(readme[method][column])
+        values = [float(v) for v in _numbers(produced[method][column])]
+        assert len(values) == len(written), (method, column)
+        for value, number in zip(values, written, strict=True):
+            # Both sides rounded: one unit of the README's last digit apart at most.
+            assert abs(value - float(number)) <= _last_digit(number) * 1.0001, (
+                method,
+                number,
+                value,
+            )
+    assert produced["upright"][2] == ""  # only the tray row ran in MuJoCo
 
 
 def test_compare_methods_replay_and_small_sweep_run(run_example, tmp_path):
