@@ -46,9 +46,17 @@ def excited_frequencies(fe: FEModel, count: int = 3) -> np.ndarray:
     return np.array([m.omega for m in model_modes(fe, 40) if m.excitable][:count])
 
 
+def cpu_seconds() -> float:
+    """User + system CPU time of this process [s] (on a loaded machine, what its wall time would be
+    on an idle one, for single-threaded work)."""
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
+
+
 def run_case(container: Container, mesh: str, reference: np.ndarray, queue) -> None:
-    """Mesh, assemble and solve one case; put (errors, seconds, peak MB, DOFs, surface DOFs)."""
-    start = time.perf_counter()
+    """Mesh, assemble and solve one case; put (errors, seconds, CPU seconds, peak MB, DOFs, surface
+    DOFs)."""
+    start, cpu_start = time.perf_counter(), cpu_seconds()
     if mesh == "earlier":
         size = EARLIER_FRACTION * characteristic_length(container)
         tets = volume_mesh(container, size, half=True, grading=0.0)
@@ -56,9 +64,9 @@ def run_case(container: Container, mesh: str, reference: np.ndarray, queue) -> N
     else:
         fe = build_fe_model(container, "3d", None if mesh == "default" else float(mesh))
     errors = excited_frequencies(fe) / reference - 1
-    seconds = time.perf_counter() - start
+    seconds, cpu = time.perf_counter() - start, cpu_seconds() - cpu_start
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e3
-    queue.put((errors, seconds, peak, fe.n_dofs, fe.surface_dofs.size))
+    queue.put((errors, seconds, cpu, peak, fe.n_dofs, fe.surface_dofs.size))
 
 
 def measure(container: Container, mesh: str, reference: np.ndarray) -> tuple:
@@ -79,7 +87,7 @@ def main() -> None:
     meshes = ["earlier", "default", *(["0.002"] if args.fine else [])]
     print(
         f"{'case':16s} {'mesh':8s} {'DOFs':>7s} {'surface':>7s} {'errors of f1, f2, f3':>30s}"
-        f" {'time':>8s} {'peak':>8s} {'time ratio':>10s}"
+        f" {'time':>8s} {'CPU':>8s} {'peak':>8s} {'time ratio':>10s}"
     )
     with tempfile.TemporaryDirectory() as folder:
         cases = [
@@ -92,12 +100,12 @@ def main() -> None:
         for container, reference in cases:
             earlier_seconds = None
             for mesh in meshes:
-                errors, seconds, peak, dofs, surface = measure(container, mesh, reference)
+                errors, seconds, cpu, peak, dofs, surface = measure(container, mesh, reference)
                 earlier_seconds = earlier_seconds or seconds
                 text = ", ".join(f"{e:+.1e}" for e in errors)
                 print(
                     f"{container.name:16s} {mesh:8s} {dofs:7d} {surface:7d} {text:>30s} "
-                    f"{seconds:7.1f}s {peak:6.0f}MB {seconds / earlier_seconds:9.2f}x",
+                    f"{seconds:7.1f}s {cpu:7.1f}s {peak:6.0f}MB {seconds / earlier_seconds:9.2f}x",
                     flush=True,
                 )
 
