@@ -11,7 +11,6 @@ put through the published DH forward kinematics (not MuJoCo), carry the flange a
 from __future__ import annotations
 
 import ast
-import csv
 import re
 from pathlib import Path
 
@@ -27,6 +26,7 @@ from sloshtray.sim.robot import dh, spline_ik
 from sloshtray.sim.robot.description import load_robot
 from sloshtray.sim.robot.joint_export import read_export
 from sloshtray.sim.robot.spline_ik import SplineBound
+from sloshtray.sim.sweep.store import read_rows
 
 ARMS = ("ur5e", "ur10e", "panda")
 
@@ -80,7 +80,7 @@ def test_sim_sweep_on_the_panda_runs_the_episode_of_its_task_line(
     argv = ["sweep", "martini", "--sim", "--robot", "panda", "--tray-mass", "0.3"]
     argv += ["--duration", "1.6,2.0", "--workers", "1", "--out", str(out)]
     assert main(argv) == 0
-    rows = {float(r["duration"]): r for r in csv.DictReader(open(out, encoding="utf-8"))}
+    rows = {float(r["duration"]): r for r in read_rows(out)}  # after its header lines
     assert sorted(rows) == [1.6, 2.0] and all(r["error"] == "" for r in rows.values())
     assert all(r["robot"] == "panda" for r in rows.values())
     for key in ("residual_elevation_mm", "max_joint_speed_ratio", "max_torque_ratio"):

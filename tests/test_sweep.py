@@ -9,10 +9,12 @@ import time
 import numpy as np
 import pytest
 
+import sloshtray as st
 from sloshtray.control.planner import plan_maneuver
 from sloshtray.control.task.spatial_plan import plan_task
 from sloshtray.control.task.task import load_task
 from sloshtray.errors import InputError
+from sloshtray.files import read_csv_header
 from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.model_json import model_to_dict, write_model
 from sloshtray.sim.cli import main
@@ -129,7 +131,7 @@ def test_killed_command_line_sweep_resumes_and_leaves_no_worker(model, tmp_path,
         [sys.executable, "-m", "sloshtray", *words], stderr=subprocess.DEVNULL
     )
     deadline = time.monotonic() + 120
-    while not (out.exists() and out.read_text().count("\n") > 1):  # a worker's first row
+    while not (out.exists() and out.read_text().count("\n") > 4):  # header lines, a first row
         assert process.poll() is None and time.monotonic() < deadline
         time.sleep(0.01)
     workers = _descendants(process.pid)
@@ -140,7 +142,7 @@ def test_killed_command_line_sweep_resumes_and_leaves_no_worker(model, tmp_path,
     while workers & set(_live_parents()):
         assert time.monotonic() < deadline, "a worker outlived the killed sweep by 5 s"
         time.sleep(0.02)
-    before = out.read_text().count("\n") - 1
+    before = out.read_text().count("\n") - 4  # 3 header lines and the column names
     assert main(words) == 0
     assert f"{36 - before} computed, {before} already" in capsys.readouterr().err
     assert len(by_key(read_rows(out))) == 36
@@ -194,7 +196,7 @@ def test_a_file_of_another_model_or_setting_is_refused_not_resumed(model, tmp_pa
     path = tmp_path / "s.csv"
     run_grid(model, path)
     other = cylinder_model(0.05, 0.05, 3)
-    with pytest.raises(InputError, match="line 2, was written with model"):
+    with pytest.raises(InputError, match="line 5, was written with model"):
         run_grid(other, path)
     with pytest.raises(InputError, match="control_modes = 2, this sweep has 1"):
         run_grid(model, path, options=SweepOptions(control_modes=1))
@@ -210,8 +212,34 @@ def test_a_foreign_or_damaged_file_is_refused_and_left_as_it_was(model, tmp_path
     run_grid(model, path)
     with path.open("a") as handle:
         handle.write("0.5,1.6\n")
-    with pytest.raises(InputError, match="line 11, has 2 cells"):
+    with pytest.raises(InputError, match="line 14, has 2 cells"):
         run_grid(model, path)
+
+
+def test_the_file_is_headed_by_its_schema_and_a_resume_refuses_another(model, tmp_path, capsys):
+    """The sweep CSV starts with the schema and version lines of every CSV (read back by
+    read_csv_header); a resume of a file of another schema is refused (exit 2, one sentence, the
+    file untouched), a file written before these lines existed is still resumed."""
+    model_file, out = tmp_path / "m.json", tmp_path / "s.csv"
+    write_model(model, model_file)
+    words = ["sweep", str(model_file), "--tray-mass", "0.3", "--duration", "1.2,1.6"]
+    assert main([*words, "--workers", "1", "--out", str(out)]) == 0
+    lines = out.read_text().splitlines()
+    head = read_csv_header(lines)
+    assert (head["schema"], head["sloshtray_version"]) == ("sloshtray.sweep/1", st.__version__)
+    assert head["units"]["*_mm"] == "mm"
+    assert lines[3].startswith("tray_mass,duration,")  # the column names after the 3 header lines
+    old = tmp_path / "old.csv"  # as written before the header lines
+    old.write_text("\n".join(lines[3:]) + "\n")
+    assert main([*words, "--workers", "1", "--out", str(old)]) == 0
+    assert "2 points: 0 computed, 2 already" in capsys.readouterr().err
+    other = out.read_text().replace("sloshtray.sweep/1", "sloshtray.trajectory/1")
+    out.write_text(other)
+    assert main([*words, "--workers", "1", "--out", str(out)]) == 2
+    message = capsys.readouterr().err.strip()
+    assert "schema 'sloshtray.trajectory/1', not 'sloshtray.sweep/1'" in message
+    assert message.count(".") <= 4 and "\n" not in message  # one sentence
+    assert out.read_text() == other
 
 
 def test_a_plan_beyond_the_robot_is_recorded_infeasible_with_its_reason(model, tmp_path):

@@ -3,6 +3,9 @@
 Every row is written with one `write` and flushed to disk before the next point is taken, so a crash
 or Ctrl-C loses at most the points still running. A re-run with the same file reads the keys of the
 rows already there and skips those points; a torn last line (a crash during the write) is cut off.
+The file starts with the '# schema: ...' / '# sloshtray_version: ...' lines of every CSV the command
+line writes (:func:`sloshtray.files.csv_header`); a file of another schema is refused, a file written
+before these lines existed is still resumed.
 """
 
 from __future__ import annotations
@@ -11,12 +14,25 @@ import contextlib
 import csv
 import fcntl
 import io
+import itertools
 import os
 from pathlib import Path
 from typing import IO, Any
 
 from sloshtray.errors import InputError
+from sloshtray.files import csv_header, read_csv_header
 from sloshtray.sim.sweep.grid import INPUT_COLUMNS, SweepPoint, format_value
+
+SCHEMA = "sloshtray.sweep/1"
+UNITS = {
+    "tray_mass": "kg",
+    "duration": "s",
+    "distance, pivot_height, tray_length": "m",
+    "max_acceleration": "m/s^2",
+    "max_pitch, *_rad_i": "rad",
+    "*_mm": "mm",
+    "*_mrad": "mrad",
+}
 
 
 class SweepStore:
@@ -77,7 +93,15 @@ class SweepStore:
 
     def _read_existing(self) -> None:
         text = self.path.read_text()
-        rows = list(csv.reader(io.StringIO(text)))
+        lines = text.splitlines()
+        head = list(itertools.takewhile(lambda line: line.startswith("#"), lines))
+        schema = read_csv_header(head).get("schema", SCHEMA)
+        if schema != SCHEMA:
+            raise InputError(
+                f"The sweep file '{self.path}' has schema {schema!r}, not {SCHEMA!r}; "
+                "give another --out or remove it."
+            )
+        rows = list(csv.reader(io.StringIO(text[sum(len(line) + 1 for line in head) :])))
         if not rows or rows[0] != self.columns:
             raise InputError(
                 f"The sweep file '{self.path}' has other columns than this sweep writes; "
@@ -88,7 +112,7 @@ class SweepStore:
             text = text[: text.rfind("\n") + 1]
             self._write_text(text, "w")
             rows = rows[:-1]
-        for line, row in enumerate(rows[1:], start=2):
+        for line, row in enumerate(rows[1:], start=2 + len(head)):
             if len(row) != len(self.columns):
                 raise InputError(
                     f"The sweep file '{self.path}', line {line}, has {len(row)} cells; "
@@ -114,9 +138,8 @@ class SweepStore:
         if unknown:
             raise ValueError(f"row has columns the header does not: {sorted(unknown)}")
         if self._header_due:  # written with the first row, so a failed start leaves no file
-            self._write_text(
-                self._format_row(dict(zip(self.columns, self.columns, strict=True))), "w"
-            )
+            names = self._format_row(dict(zip(self.columns, self.columns, strict=True)))
+            self._write_text(csv_header(SCHEMA, {"units": UNITS}) + names, "w")
             self._header_due = False
         self._write_text(self._format_row(row), "a")
         self._done.add("|".join(format_value(row[c]) for c in INPUT_COLUMNS))
@@ -143,6 +166,6 @@ def _cell(value: Any) -> str:
 
 
 def read_rows(path: str | os.PathLike[str]) -> list[dict[str, str]]:
-    """All rows of a sweep file as dicts of text (for plots and tests)."""
+    """All rows of a sweep file as dicts of text (for plots and tests), after its header lines."""
     with Path(path).open(newline="") as handle:
-        return list(csv.DictReader(handle))
+        return list(csv.DictReader(line for line in handle if not line.startswith("#")))
