@@ -1,4 +1,4 @@
-"""The user's main job, end to end: ``sloshtray episode martini --rrd FILE --json FILE``.
+"""The user's main job, end to end: ``sloshtray episode martini --rrd FILE --json FILE`` (and live).
 
 The .rrd is read back with rerun's own reader (``rerun.chunk.RrdReader``) and checked with the
 ``rerun rrd verify`` command that ships with rerun-sdk: entities, time line and sample counts.
@@ -10,6 +10,7 @@ import collections
 import json
 import os
 import shutil
+import socket
 import subprocess
 import sys
 
@@ -28,11 +29,22 @@ POSE_RATE = 50.0
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    """One CLI run of the default task on the Martini glass with both outputs."""
+    """One CLI run of the default task on the Martini glass with both outputs, streamed live too
+    (--connect) to a rerun gRPC server this test hosts: the file is the same with it."""
     folder = tmp_path_factory.mktemp("episode")
     rrd, record = folder / "martini.rrd", folder / "martini.json"
-    status = main(["episode", "martini", "--rrd", str(rrd), "--json", str(record)])
+    server = rr.RecordingStream("sloshtray-test-viewer")
+    url = server.serve_grpc(grpc_port=_free_port())
+    words = ["episode", "martini", "--rrd", str(rrd), "--json", str(record), "--connect", url]
+    status = main(words)
+    server.disconnect()
     return status, rrd, json.loads(record.read_text())
+
+
+def _free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
 
 
 @pytest.fixture(scope="module")

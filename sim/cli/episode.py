@@ -22,6 +22,11 @@ from sloshtray.control.task import task_options
 from sloshtray.defaults import RESIDUAL_PERIODS
 from sloshtray.errors import InputError
 from sloshtray.files import check_outputs, write_json
+from sloshtray.sim.recording.live import (
+    add_live_arguments,
+    live_from_arguments,
+    serve_until_interrupted,
+)
 from sloshtray.sim.robot.robot_options import add_robot_arguments, robot_from_arguments
 
 if TYPE_CHECKING:  # the declarations stay light: MuJoCo, mink and rerun load when the command runs
@@ -96,6 +101,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "the joint torques saturate",
     )
     parser.add_argument("--rrd", metavar="FILE", help="write the rerun recording")
+    add_live_arguments(parser)
     parser.add_argument("--json", metavar="FILE", help="write the metrics as one flat JSON record")
     parser.add_argument(
         "--joints-out",
@@ -214,6 +220,7 @@ def run(args: argparse.Namespace) -> int:
         },
         {"MODEL": args.model},
     )
+    live = live_from_arguments(args)
     started = time.perf_counter()
     robot = robot_from_arguments(args)
     check_export_outputs(args, robot)
@@ -226,7 +233,7 @@ def run(args: argparse.Namespace) -> int:
         physics_rate=args.physics_rate,
         damping_ratios=None if args.damping is None else tuple(args.damping),
         glass=GlassOptions(wall_thickness=args.wall_thickness),
-        pose_rate=50.0 if args.rrd else 0.0,
+        pose_rate=50.0 if args.rrd or live else 0.0,
         torque_feedforward=not args.no_feedforward,
     )
     result = run_episode(
@@ -236,10 +243,11 @@ def run(args: argparse.Namespace) -> int:
     if args.joints_out or args.urscript:
         joints = result.joint_trajectory
         write_joint_files(args, robot, (joints.t, joints.q, joints.qd), plan)
-    if args.rrd:
+    stream = None
+    if args.rrd or live:
         recording_start = time.perf_counter()
         name = f"sloshtray episode {args.model} {plan.method}"
-        write_episode_recording(args.rrd, model, container, result, name=name)
+        stream = write_episode_recording(args.rrd, model, container, result, name=name, live=live)
         record["recording_seconds"] = time.perf_counter() - recording_start
     record["command_seconds"] = time.perf_counter() - started
     for key, label, unit in _PRINTED:
@@ -259,7 +267,9 @@ def run(args: argparse.Namespace) -> int:
         write_json(args.json, record, schema="sloshtray.episode/1")
     if args.rrd:
         print(f"recording written to {args.rrd}", file=sys.stderr)
-    return _checked(record, args.max_tracking_error, robot.label)
+    status = _checked(record, args.max_tracking_error, robot.label)
+    serve_until_interrupted(live, stream)
+    return status
 
 
 FAILED_CHECKS = 3

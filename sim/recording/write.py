@@ -10,7 +10,8 @@ carried to the flange (torque about the flange centre, world axes); ``/tracking/
 A task in 3-D adds the hinges about x ``/slosh/phi_<i>_x``, the y field's elevation
 ``/slosh/elevation_y/<k>`` and the container's tilt towards +x and +y ``/tilt/x``, ``/tilt/y`` [rad];
 its free surface tilts in 2-D. Everything is on the time line ``time`` in seconds, sent as whole columns. The blueprint is saved
-into the file, so the recording opens arranged; nothing opens a window.
+into the file, so the recording opens arranged; nothing opens a window unless a live viewer is asked
+for (:mod:`~sloshtray.sim.recording.live`).
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ if TYPE_CHECKING:
     from sloshtray.identification.geometry.container import Container
     from sloshtray.identification.pendulum_model import PendulumModel
     from sloshtray.sim.episode.run import EpisodeResult
+    from sloshtray.sim.recording.live import LiveViewer
 
 TIMELINE = "time"
 APPLICATION_ID = "sloshtray"
@@ -203,7 +205,7 @@ def log_episode(
 
 
 def write_recording(
-    path: str | os.PathLike[str],
+    path: str | os.PathLike[str] | None,
     model: mujoco.MjModel,
     traces: EpisodeTraces,
     elevation: np.ndarray,
@@ -212,20 +214,34 @@ def write_recording(
     surface: FreeSurface | None = None,
     cross_elevation: np.ndarray | None = None,
     name: str = "episode",
-) -> None:
-    """Write the episode's .rrd file (whole or not at all), with its blueprint.
+    live: LiveViewer | None = None,
+) -> rr.RecordingStream | None:
+    """Write the episode's .rrd file at ``path`` (whole or not at all; None: no file), with its
+    blueprint, and stream it to the ``live`` viewer (its stream returned, still serving).
 
-    Each file gets its own recording id (the viewer merges recordings that share one) and is
-    named ``name`` in the viewer (the command that wrote it); ``cross_elevation``: see
-    log_episode.
+    Each recording gets its own id (the viewer merges recordings that share one; the file and the
+    live stream share theirs) and is named ``name`` in the viewer (the command that wrote it);
+    ``cross_elevation``: see log_episode.
     """
-    rec = rr.RecordingStream(APPLICATION_ID, recording_id=uuid.uuid4(), send_properties=False)
-    with atomic_path(path) as tmp:
-        rec.save(tmp, default_blueprint=episode_blueprint(cross_elevation is not None))
-        rec.send_recording_name(name)
-        log_episode(rec, model, traces, elevation, joint_names, bodies, surface, cross_elevation)
-        rec.flush()
-        rec.disconnect()
+    blueprint = episode_blueprint(cross_elevation is not None)
+    recording_id = uuid.uuid4()
+    logged = (model, traces, elevation, joint_names, bodies, surface, cross_elevation)
+    if path is not None:
+        rec = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id, send_properties=False)
+        with atomic_path(path) as tmp:
+            rec.save(tmp, default_blueprint=blueprint)
+            rec.send_recording_name(name)
+            log_episode(rec, *logged)
+            rec.flush()
+            rec.disconnect()
+    if live is None:
+        return None
+    rec = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id, send_properties=False)
+    live.start(rec, blueprint)
+    rec.send_recording_name(name)
+    log_episode(rec, *logged)
+    live.flush(rec)
+    return rec
 
 
 def write_episode_recording(
@@ -234,8 +250,10 @@ def write_episode_recording(
     container: Container,
     result: EpisodeResult,
     name: str = "episode",
-) -> None:
-    """The .rrd of an episode ``result`` of ``model`` in ``container``'s glass (poses needed)."""
+    live: LiveViewer | None = None,
+) -> rr.RecordingStream | None:
+    """The .rrd of an episode ``result`` of ``model`` in ``container``'s glass (poses needed), and
+    its ``live`` stream (see write_recording)."""
     from sloshtray.errors import InputError
     from sloshtray.sim.episode.metrics import surface_elevation
     from sloshtray.sim.episode.task_metrics import TaskMetrics, container_elevations
@@ -252,7 +270,7 @@ def write_episode_recording(
     elevation, cross = surface_elevation(model, result.traces), None
     if isinstance(result.metrics, TaskMetrics):  # a task in 3-D: the fields of both axes
         elevation, cross = np.moveaxis(container_elevations(model, result.traces), -1, 0)
-    write_recording(
+    return write_recording(
         path,
         result.scene.physics.model.ptr,
         result.traces,
@@ -262,4 +280,5 @@ def write_episode_recording(
         surface,
         cross,
         name=name,
+        live=live,
     )
