@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -12,6 +13,9 @@ from sloshtray.control.planner import Plan
 from sloshtray.files import save_figure
 from sloshtray.identification.pendulum_model import PendulumModel
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
 
 def _wall_elevation_mm(model: PendulumModel, plan: Plan) -> np.ndarray | None:
     """Δη (T, P) [mm] at the model's elevation points, None without an elevation output."""
@@ -19,45 +23,80 @@ def _wall_elevation_mm(model: PendulumModel, plan: Plan) -> np.ndarray | None:
 
 
 def plot_plan(model: PendulumModel, plan: Plan, path: str | os.PathLike[str]) -> None:
-    """Pivot and container-origin path, pitch, and each pendulum angle over time (Fig. 9, top rows)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    trajectory = plan.trajectory
-    n = trajectory.angles.shape[1]
-    fig, axes = plt.subplots(2 + n, 1, figsize=(7, 1.8 * (2 + n)), sharex=True)
-    t = trajectory.t
-    origin = trajectory.container_origin() @ np.array([*trajectory.direction, 0.0])
-    axes[0].plot(t, trajectory.x_P, label="pivot $x_P$")
-    axes[0].plot(t, origin, "--", label="container origin")
-    axes[0].set_ylabel("position [m]")
-    axes[0].legend(loc="lower right")
-    axes[1].plot(t, np.degrees(trajectory.phi))
-    axes[1].set_ylabel(r"pitch $\varphi$ [°]")
-    for i in range(n):
-        axes[2 + i].plot(t, np.degrees(trajectory.angles[:, i]))
-        axes[2 + i].set_ylabel(rf"$\varphi_{i + 1}$ [°]")
-    for ax in axes:
-        ax.axvline(trajectory.duration, color="0.6", lw=0.8)
-        ax.grid(alpha=0.3)
-    axes[-1].set_xlabel("time [s]")
-    length = "" if plan.tray_length is None else f", $L_T$ = {plan.tray_length * 1e3:.2f} mm"
-    axes[0].set_title(f"{plan.method}{length}")
-    fig.tight_layout()
-    save_figure(fig, path, dpi=120)
-    plt.close(fig)
+    """The figure of one plan (:func:`plan_figure`) as a PNG at ``path``."""
+    _save(plan_figure(model, plan), path)
 
 
 def plot_comparison(
     model: PendulumModel, plans: Sequence[Plan], path: str | os.PathLike[str]
 ) -> None:
-    """All methods overlaid: origin path, pitch, φ_1, wall elevation, and residual elevations (bars)."""
+    """The figure of several plans (:func:`comparison_figure`) as a PNG at ``path``."""
+    _save(comparison_figure(model, plans), path)
+
+
+def _pyplot():
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig: Figure, path: str | os.PathLike[str]) -> None:
+    save_figure(fig, path, dpi=120)
+    _pyplot().close(fig)
+
+
+def plan_figure(model: PendulumModel, plan: Plan) -> Figure:
+    """Pivot and container-origin path, pitch, each pendulum angle and the wall elevation Δη over
+    time (Fig. 9, top rows; Δη with an elevation output)."""
+    plt = _pyplot()
+
+    trajectory = plan.trajectory
+    n = trajectory.angles.shape[1]
+    eta = _wall_elevation_mm(model, plan)
+    rows = 2 + n + (eta is not None)
+    fig, axes = plt.subplots(rows, 1, figsize=(7, 1.8 * rows), sharex=True)
+    t = trajectory.t
+    origin = trajectory.container_origin() @ np.array([*trajectory.direction, 0.0])
+    axes[0].plot(t, trajectory.x_P, label="pivot $x_P$")
+    axes[0].plot(t, origin, "--", label="container origin")
+    axes[0].set_ylabel("position [m]")
+    axes[1].plot(t, np.degrees(trajectory.phi), label=r"tray pitch $\varphi$")
+    axes[1].set_ylabel(r"pitch $\varphi$ [°]")
+    for i in range(n):
+        axes[2 + i].plot(
+            t, np.degrees(trajectory.angles[:, i]), label=f"pendulum {i + 1} (mode {i + 1})"
+        )
+        axes[2 + i].set_ylabel(rf"$\varphi_{i + 1}$ [°]")
+    if eta is not None:
+        for k in _shown_points(model.elevation.points):
+            x, y = 1e3 * model.elevation.points[k]
+            axes[-1].plot(t, eta[:, k], label=f"at ({x:.1f}, {y:.1f}) mm")
+        axes[-1].set_ylabel(r"wall $\Delta\eta$ [mm]")
+    for ax in axes:
+        ax.axvline(trajectory.duration, color="0.6", lw=0.8, label="end of the move")
+        ax.grid(alpha=0.3)
+        ax.legend(loc="lower right", fontsize=7)
+    axes[-1].set_xlabel("time [s]")
+    length = "" if plan.tray_length is None else f", $L_T$ = {plan.tray_length * 1e3:.2f} mm"
+    fig.suptitle(f"Planned move: {plan.method}{length}")
+    fig.tight_layout()
+    return fig
+
+
+def _shown_points(points: np.ndarray) -> list[int]:
+    """The elevation points a figure draws: all of up to four, else the two ends along x."""
+    if len(points) <= 4:
+        return list(range(len(points)))
+    return [int(np.argmin(points[:, 0])), int(np.argmax(points[:, 0]))]
+
+
+def comparison_figure(model: PendulumModel, plans: Sequence[Plan]) -> Figure:
+    """All methods overlaid: origin path, pitch, φ_1, wall elevation, and the residual amplitudes
+    (bars, each naming its largest mode)."""
+    plt = _pyplot()
 
     fig, axes = plt.subplots(5, 1, figsize=(8, 12))
     for plan in plans:
@@ -72,21 +111,23 @@ def plot_comparison(
             axes[3].semilogy(t, np.maximum(np.abs(eta).max(axis=1), 1e-8), label=label)
     axes[0].set_ylabel("origin [m]")
     axes[1].set_ylabel(r"pitch $\varphi$ [°]")
-    axes[2].set_ylabel(r"$\varphi_1$ [°]")
-    axes[3].set_ylabel(r"max $|\Delta\eta|$ [mm]")
+    axes[2].set_ylabel(r"$\varphi_1$ (mode 1) [°]")
+    axes[3].set_ylabel(r"wall max $|\Delta\eta|$ [mm]")
     axes[3].set_xlabel("time [s]")
-    axes[0].legend(fontsize=8, ncol=3)
-    names = [plan.method for plan in plans]
-    residual = [
-        np.nan if plan.summary.residual_rad is None else plan.summary.residual_rad.max()
-        for plan in plans
-    ]
+    names, residual = [], []
+    for plan in plans:
+        amplitudes = plan.summary.residual_rad
+        mode = None if amplitudes is None else int(np.argmax(amplitudes))
+        names.append(plan.method if mode is None else f"{plan.method}\n(mode {mode + 1})")
+        residual.append(np.nan if mode is None else amplitudes[mode])
     axes[4].bar(names, residual)
     axes[4].set_yscale("log")
-    axes[4].set_ylabel("residual amplitude [rad]")
+    axes[4].set_ylabel("largest residual amplitude [rad]")
+    axes[4].set_title("Residual after the move: the largest mode of each method", fontsize=9)
+    fig.suptitle(f"Methods compared, {plans[0].trajectory.duration:g} s move")
     for ax in axes[:4]:
-        ax.axvline(plans[0].trajectory.duration, color="0.6", lw=0.8)
+        ax.axvline(plans[0].trajectory.duration, color="0.6", lw=0.8, label="end of the move")
+        ax.legend(fontsize=7, ncol=3)
         ax.grid(alpha=0.3)
     fig.tight_layout()
-    save_figure(fig, path, dpi=120)
-    plt.close(fig)
+    return fig
