@@ -7,6 +7,7 @@ file's content and the settings (``identification_cache``), so a second run is i
 
 from __future__ import annotations
 
+import os
 import warnings
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
@@ -116,6 +117,13 @@ class IdentificationResult:
     def pivot_height(self) -> float:
         """L_P of the pitch point B used for the FE data and the comparison [m]."""
         return self.fe.fit.pivot_height
+
+    def plot(self, path: str | os.PathLike[str]) -> None:
+        """The figure of ``sloshtray identify --plot``: the FE's transfer functions (points) and the
+        model's (lines), like the paper's Fig. 8."""
+        from sloshtray.identification.fit.transfer_plot import plot_transfer_functions
+
+        plot_transfer_functions(self, path)
 
 
 def transfer_scales(container: Container) -> TransferScales:

@@ -101,12 +101,9 @@ def run(args: argparse.Namespace) -> int:
         write_model(result.model, args.out)
         print(f"model written to {args.out}")
     if args.plot:
-        from sloshtray.identification.fit.transfer_plot import (
-            plot_region_study,
-            plot_transfer_functions,
-        )
+        from sloshtray.identification.fit.transfer_plot import plot_region_study
 
-        plot_transfer_functions(result, args.plot)
+        result.plot(args.plot)
         print(f"transfer functions plotted to {args.plot}")
         if rows is not None:
             study_path = _study_plot(args)
