@@ -10,6 +10,7 @@ from dm_control import mjcf
 from sloshtray.sim.robot import dh
 from sloshtray.sim.robot.description import SPEED_LIMIT_NUMERIC, load_robot
 from sloshtray.sim.robot.dh import dh_transform
+from sloshtray.sim.robot.published_arms import UR_LINKS
 from sloshtray.sim.robot.servo import servo_gains
 
 UR3E = load_robot("ur3e")
@@ -32,14 +33,6 @@ MENAGERIE_HOME = np.array([-1.5708, -1.5708, 1.5708, -1.5708, -1.5708, 0.0])
 # [UR-DH] link centres of mass in DH frame i (UR3E.md), links 1..6.
 DH_CENTRES_OF_MASS = np.array(
     [[0, -0.02, 0], [0.13, 0, 0.1157], [0.05, 0, 0.0238], [0, 0, 0.01], [0, 0, 0.01], [0, 0, -0.02]]
-)
-LINK_BODIES = (
-    "shoulder_link",
-    "upper_arm_link",
-    "forearm_link",
-    "wrist_1_link",
-    "wrist_2_link",
-    "wrist_3_link",
 )
 
 
@@ -75,7 +68,7 @@ def test_centres_of_mass_are_the_published_ones(model: mujoco.MjModel) -> None:
         data.qpos[:] = q
         mujoco.mj_kinematics(model, data)
         frame = np.eye(4)
-        for i, body in enumerate(LINK_BODIES):
+        for i, body in enumerate(UR_LINKS):
             frame = frame @ dh_transform(q[i], DH_D[i], DH_A[i], DH_ALPHA[i])
             expected = frame @ np.append(DH_CENTRES_OF_MASS[i], 1.0)
             np.testing.assert_allclose(data.body(body).xipos, expected[:3], atol=1e-12)

@@ -13,9 +13,9 @@ fastest durations (``plan --fastest --max-pitch 1.5 --max-acceleration 100``).
 from __future__ import annotations
 
 import argparse
-import time
 
 import numpy as np
+from bench_plan import best_of
 from threadpoolctl import threadpool_limits
 
 from sloshtray.control.fill_error import refilled, refilled_model
@@ -26,16 +26,6 @@ from sloshtray.identification.model_source import load_model
 
 FILLS_MM = (-5, -2, -1, 0, 1, 2, 5)
 METHODS = ("tray", "tray-robust", "zv", "zvd", "upright")
-
-
-def best_of(function, repeats: int = 20) -> float:
-    """The fastest of ``repeats`` runs [s]."""
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def _goals(table: dict[str, np.ndarray], plans: dict) -> None:
@@ -118,8 +108,8 @@ def main() -> None:
         print(
             f"  {method:12} {100 * low:+6.2f} .. {100 * high:+6.2f} %  width {100 * (high - low):.2f} %"
         )
-    tray = best_of(lambda: plan_maneuver(model, method="tray"))
-    robust = best_of(lambda: plan_maneuver(model, method="tray-robust"))
+    tray = best_of(lambda: plan_maneuver(model, method="tray"), 20)
+    robust = best_of(lambda: plan_maneuver(model, method="tray-robust"), 20)
     print(
         f"planning time (with the linear check): tray {1e3 * tray:.1f} ms, tray-robust "
         f"{1e3 * robust:.1f} ms, ratio {robust / tray:.2f}"
