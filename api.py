@@ -12,7 +12,6 @@ import os
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
-import numpy as np
 import numpy.typing as npt
 
 from sloshtray import defaults
@@ -25,9 +24,9 @@ if TYPE_CHECKING:
     from sloshtray.identification.geometry.container import Container
     from sloshtray.identification.pendulum_model import PendulumModel
     from sloshtray.sim.episode.run import EpisodeOptions, EpisodeResult
-    from sloshtray.sim.replay.drive import Replay
-    from sloshtray.sim.replay.trace_comparison import TraceComparison
+    from sloshtray.sim.replay.result import ReplayResult
     from sloshtray.sim.robot.workspace import TaskPlacement
+    from sloshtray.sim.sweep.result import SweepResult
 
 ModelLike = "PendulumModel | str | os.PathLike[str]"
 
@@ -177,17 +176,18 @@ def sweep(
     fe: bool = False,
     control_modes: int = defaults.CONTROL_MODES,
     workers: int = 1,
-) -> list[dict[str, str]]:
+) -> SweepResult:
     """Plan (and with ``sim``/``fe`` simulate, FE-check) every point of the grid (``sloshtray sweep``).
 
-    Rows are appended to the CSV ``out`` as they finish and a re-run resumes it; returns its rows.
+    Rows are appended to the CSV ``out`` as they finish and a re-run resumes it; returns the file's
+    rows (``result.column(name)`` as floats, ``.to_record()`` the rows, ``.plot(path)`` heat maps).
     """
     from sloshtray.files import check_outputs
     from sloshtray.identification.model_json import model_to_dict
     from sloshtray.sim.sweep.grid import sweep_points
     from sloshtray.sim.sweep.point import SweepOptions, open_sweep_store
+    from sloshtray.sim.sweep.result import SweepResult
     from sloshtray.sim.sweep.runner import run_sweep
-    from sloshtray.sim.sweep.store import read_rows
 
     check_outputs({"out": out})
     if workers < 1:
@@ -202,8 +202,9 @@ def sweep(
     options = SweepOptions(sim=sim, fe=fe, control_modes=control_modes)
     record = model_to_dict(_model(model))
     store = open_sweep_store(out, record, options)
-    run_sweep(record, points, store, options, workers=workers, progress=False)
-    return read_rows(out)
+    with store:
+        run_sweep(record, points, store, options, workers=workers, progress=False)
+    return SweepResult.read(out)
 
 
 def replay(
@@ -211,29 +212,29 @@ def replay(
     height: str | os.PathLike[str] | None = None,
     *,
     model: PendulumModel | str | os.PathLike[str] = "cylinder49",
-    damping_ratios: npt.ArrayLike | None = None,
+    pendulums: int = 3,
+    damping: str | Sequence[float] = "stokes",
     tracked_point_height: float = 0.0,
-) -> tuple[Replay, TraceComparison]:
+) -> ReplayResult:
     """Predict a measured trace from its commanded motion (``sloshtray replay TRAJECTORY_CSV``).
 
     ``height`` the measured height CSV (then the comparison holds the measured figures);
-    ``damping_ratios`` ζ_i default: the Stokes boundary-layer estimate for an upright cylinder,
-    else none. Returns the prediction and the comparison (``comparison.record()``).
+    ``model`` a container (identified when the FE identification is available, else the analytic
+    cylinder model, as the command's ``--model auto``), a model JSON or a :class:`PendulumModel`;
+    ``damping`` "stokes" (the boundary-layer estimate for an upright cylinder), "fitted", "none" or
+    the ratios ζ_i. ``result.comparison`` holds the figures, ``result.prediction`` the predicted
+    height, ``result.to_record()`` the JSON of ``--json``, ``result.plot(path)`` the figure.
     """
-    from sloshtray.sim.replay.drive import container_size
-    from sloshtray.sim.replay.drive import replay as predict
     from sloshtray.sim.replay.measured_trace import load_trace
-    from sloshtray.sim.replay.stokes_damping import stokes_damping
-    from sloshtray.sim.replay.trace_comparison import compare
+    from sloshtray.sim.replay.run import make_setup, replay_traces, resolve_model
 
-    resolved = _model(model)
     trace = load_trace(trajectory, height)
-    if damping_ratios is None:
-        radius, depth, cylinder = container_size(resolved)
-        n = resolved.n_pendulums
-        damping_ratios = stokes_damping(radius, depth, n, g=resolved.g) if cylinder else np.zeros(n)
-    prediction = predict(resolved, trace, tracked_point_height, damping_ratios)
-    return prediction, compare(trace, prediction, float(resolved.natural_frequencies[0]))
+    if isinstance(model, str | os.PathLike):
+        resolved, source = resolve_model(os.fspath(model), pendulums, "auto")
+    else:
+        resolved, source = model, "given"
+    setup = make_setup(resolved, source, damping, tracked_point_height)
+    return replay_traces(setup, [trace])
 
 
 def write_recording(

@@ -244,9 +244,12 @@ def csv_header(schema: str, fields: Mapping[str, Any]) -> str:
     """The head of every CSV the command line writes: '# key: value' lines (JSON values) giving
     the schema id, the version (:func:`versioned`) and ``fields`` (e.g. the units), before the
     column names. :func:`read_csv_header` reads them back; a file without them has none."""
-    return "".join(
-        f"# {key}: {json.dumps(value)}\n" for key, value in versioned(fields, schema).items()
-    )
+    return header_lines(versioned(fields, schema))
+
+
+def header_lines(fields: Mapping[str, Any]) -> str:
+    """'# key: value' lines (JSON values) of a CSV head, as :func:`csv_header` writes them."""
+    return "".join(f"# {key}: {json.dumps(value)}\n" for key, value in fields.items())
 
 
 def read_csv_header(lines: list[str]) -> dict[str, Any]:

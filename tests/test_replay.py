@@ -6,8 +6,10 @@ import json
 
 import numpy as np
 import pytest
+from figure_checks import assert_titled_and_labelled
 from scipy.spatial.transform import Rotation
 
+import sloshtray as st
 from sloshtray.errors import InputError
 from sloshtray.identification.analytic import cylinder_frequencies, cylinder_model
 from sloshtray.identification.model_source import load_model
@@ -15,6 +17,7 @@ from sloshtray.resources import asset_path
 from sloshtray.sim.cli import main
 from sloshtray.sim.replay.drive import replay
 from sloshtray.sim.replay.measured_trace import MeasuredTrace, load_trace
+from sloshtray.sim.replay.plot import summary_figure, trace_figure
 from sloshtray.sim.replay.stokes_damping import (
     fit_decay,
     mikishev_dorozhkin_damping,
@@ -202,6 +205,17 @@ def test_batch_over_the_shipped_folder(tmp_path, model):
         assert record["shift"] is not None
     assert "| TRD |" in table.read_text()
     assert len(list(plots.glob("*.png"))) == 7
+    # The Python API gives the command's record of a trace (one source), and its figures.
+    stem = "RD_2D_0.3m_6.8s_720deg"
+    one = st.replay(TRACES / f"{stem}_trajectory.csv", TRACES / f"{stem}_height.csv")
+    (written,) = [r for r in document["traces"] if r["stem"] == stem]
+    assert one.to_record()["traces"] == [written] and one.to_record()["model"] == document["model"]
+    assert one.table().count("\n") == 2 and "| RD | 1 |" in one.table()
+    replayed = one.traces[0]
+    figure = trace_figure(replayed.trace, replayed.prediction, replayed.comparison)
+    assert_titled_and_labelled(figure, f"{stem}: peak predicted 21.4 mm, measured 22.1 mm")
+    summary = summary_figure([replayed.comparison], one.summary)
+    assert_titled_and_labelled(summary, "Replay of 1 measured trace:")
 
 
 def test_closed_form_model_matches_identified_frequencies(model):

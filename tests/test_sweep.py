@@ -182,12 +182,31 @@ def test_sim_sweep_records_the_episode_metrics(model, tmp_path):
         )
 
 
-def test_heat_maps_are_written_whole_with_failed_points_marked(model, tmp_path):
-    from sloshtray.sim.sweep.plot import plot_sweep
+def test_the_result_reads_the_file_back_and_draws_titled_heat_maps(model, tmp_path):
+    """``SweepResult``: the file's text back byte for byte, its columns as floats (NaN where a point
+    failed), and heat maps with a title per panel and the failed points marked and labelled."""
+    from figure_checks import assert_titled_and_labelled
+
+    from sloshtray.sim.sweep.plot import sweep_figure
+    from sloshtray.sim.sweep.result import SweepResult
 
     points = sweep_points([1e-5, 0.3, 1.0], [1.4, 1.6], [0.45], [0.05], ["tray"])
     run_grid(model, tmp_path / "s.csv", points=points)
-    plot_sweep(read_rows(tmp_path / "s.csv"), tmp_path / "maps.png")
+    result = SweepResult.read(tmp_path / "s.csv")
+    assert result.to_csv() == (tmp_path / "s.csv").read_text()
+    assert result.to_record() == read_rows(tmp_path / "s.csv") and len(result) == 6
+    mass, length = result.column("tray_mass"), result.column("tray_length")
+    np.testing.assert_array_equal(np.isnan(length), mass == 1e-5)  # no tray length: the error
+    assert np.array_equal(result.failed, mass == 1e-5) and result.units["tray_mass"] == "kg"
+    fig = sweep_figure(result)
+    assert_titled_and_labelled(fig, "Sweep: method tray, distance 0.45 m")
+    assert [ax.get_title() for ax in fig.axes[:3]] == [
+        "residual elevation, linear check",
+        "tray length L_T",
+        "peak pitch",
+    ]
+    assert "infeasible / failed" in [line.get_label() for line in fig.axes[0].get_lines()]
+    result.plot(tmp_path / "maps.png")
     assert (tmp_path / "maps.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["maps.png", "s.csv"]
 

@@ -70,10 +70,9 @@ def run(args: argparse.Namespace) -> int:
     from sloshtray.identification.model_json import model_to_dict
     from sloshtray.identification.model_source import load_model
     from sloshtray.sim.sweep.grid import parse_method_list, parse_number_list, sweep_points
-    from sloshtray.sim.sweep.plot import plot_sweep
     from sloshtray.sim.sweep.point import SweepOptions, open_sweep_store
+    from sloshtray.sim.sweep.result import SweepResult
     from sloshtray.sim.sweep.runner import run_sweep
-    from sloshtray.sim.sweep.store import read_rows
 
     check_outputs({"--out": args.out, "--plot": args.plot}, {"MODEL": args.model})
     check_plot_path("--plot", args.plot)
@@ -116,18 +115,18 @@ def run(args: argparse.Namespace) -> int:
             dask_address=args.dask,
             progress=True if args.progress else None,
         )
-    rows = read_rows(args.out)
-    failed = sum(1 for r in rows if r["error"])
+    result = SweepResult.read(args.out)
+    failed = int(result.failed.sum())
     print(
         f"{len(points)} points: {computed} computed, {skipped} already in {args.out}; "
         f"{failed} with an error recorded",
         file=sys.stderr,
     )
     if args.plot:
-        plot_sweep(rows, args.plot)
+        result.plot(args.plot)
     if failed:
         print(
-            f"sloshtray sweep: {failed} of {len(rows)} points failed (their rows hold the error); "
+            f"sloshtray sweep: {failed} of {len(result)} points failed (their rows hold the error); "
             "exit status 1",
             file=sys.stderr,
         )

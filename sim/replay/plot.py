@@ -4,25 +4,27 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from sloshtray.files import save_figure
+from sloshtray.figures import pyplot
 from sloshtray.sim.replay.drive import Replay
 from sloshtray.sim.replay.measured_trace import MeasuredTrace
 from sloshtray.sim.replay.trace_comparison import TraceComparison
 
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
-def plot_trace(
-    path: str | Path, trace: MeasuredTrace, prediction: Replay, comparison: TraceComparison
-) -> None:
-    """Measured and predicted height [mm] over the measurement clock (PNG, written atomically)."""
-    import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+def plot_paths(folder: Path, stems: Sequence[str]) -> tuple[list[Path], Path]:
+    """Where a batch's figures go in ``folder``: one PNG per trace stem, and the summary's."""
+    return [folder / f"{stem}.png" for stem in stems], folder / "summary.png"
 
+
+def trace_figure(trace: MeasuredTrace, prediction: Replay, comparison: TraceComparison) -> Figure:
+    """Measured and predicted height [mm] over the measurement clock, the commanded motion shaded."""
+    plt = pyplot()
     shift = comparison.shift or 0.0
     start, end = prediction.motion_window
     fig, ax = plt.subplots(figsize=(11, 4))
@@ -51,20 +53,15 @@ def plot_trace(
     ax.set_title(title, fontsize=9)
     ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
-    save_figure(fig, path, dpi=110)
-    plt.close(fig)
+    return fig
 
 
-def plot_summary(
-    path: str | Path, comparisons: Sequence[TraceComparison], rows: Sequence[dict[str, Any]]
-) -> None:
+def summary_figure(
+    comparisons: Sequence[TraceComparison], rows: Sequence[dict[str, Any]]
+) -> Figure:
     """Predicted against measured peak per trace, coloured by motion type, and NRMSE per type."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.5))
+    plt = pyplot()
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.8))
     types = [r["motion_type"] for r in rows]
     for name in types:
         members = [c for c in comparisons if c.motion_type == name and c.peak_measured is not None]
@@ -75,16 +72,22 @@ def plot_summary(
             label=name,
         )
     top = max([c.peak_measured or 0 for c in comparisons] + [c.peak_predicted for c in comparisons])
-    left.plot([0, top * 1e3 * 1.05], [0, top * 1e3 * 1.05], "k--", lw=0.8)
+    left.plot(
+        [0, top * 1e3 * 1.05], [0, top * 1e3 * 1.05], "k--", lw=0.8, label="predicted = measured"
+    )
     left.set_xlabel("measured peak [mm]")
     left.set_ylabel("predicted peak [mm]")
+    left.set_title("Peak wall height per trace", fontsize=9)
     left.legend(fontsize=8)
     x = np.arange(len(rows))
     right.bar(x - 0.2, [r["nrmse_motion"] or 0 for r in rows], 0.4, label="during the motion")
     right.bar(x + 0.2, [r["nrmse_decay"] or 0 for r in rows], 0.4, label="free decay")
     right.set_xticks(x, types, rotation=30, fontsize=8)
     right.set_ylabel("NRMSE (RMS error / RMS measured)")
+    right.set_title("Mean NRMSE per motion type", fontsize=9)
     right.legend(fontsize=8)
+    fig.suptitle(
+        f"Replay of {len(comparisons)} measured trace{'' if len(comparisons) == 1 else 's'}: the pendulum model against the heights"
+    )
     fig.tight_layout()
-    save_figure(fig, path, dpi=110)
-    plt.close(fig)
+    return fig

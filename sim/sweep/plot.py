@@ -1,13 +1,18 @@
-"""Heat maps of a sweep over (tray mass, duration), infeasible points marked."""
+"""Heat maps of a sweep over (tray mass, duration), failed or infeasible points marked."""
 
 from __future__ import annotations
 
 import os
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from sloshtray.files import save_figure
+from sloshtray.figures import pyplot, save
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from sloshtray.sim.sweep.result import SweepResult
 
 PANELS: tuple[tuple[str, str, bool], ...] = (
     ("sim_residual_elevation_mm", "residual elevation, MuJoCo [mm]", True),
@@ -16,66 +21,61 @@ PANELS: tuple[tuple[str, str, bool], ...] = (
     ("max_pitch", "peak pitch [rad]", False),
     ("sim_max_joint_speed_ratio", "peak joint speed / limit", False),
 )
+"""(column, colour-bar label, logarithmic colours) of each heat map, when the column has values."""
 
 
-def _grid(rows: list[dict[str, str]], column: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    masses = sorted({float(r["tray_mass"]) for r in rows})
-    durations = sorted({float(r["duration"]) for r in rows})
-    values = np.full((len(durations), len(masses)), np.nan)
-    for r in rows:
-        text = r.get(column, "")
-        if text not in ("", None):
-            values[durations.index(float(r["duration"])), masses.index(float(r["tray_mass"]))] = (
-                float(text)
-            )
-    return np.array(masses), np.array(durations), values
+def _grid(
+    masses: np.ndarray, durations: np.ndarray, values: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The rows' values on the (duration, tray mass) grid, NaN where a point has none."""
+    mass_axis, duration_axis = np.unique(masses), np.unique(durations)
+    grid = np.full((duration_axis.size, mass_axis.size), np.nan)
+    grid[np.searchsorted(duration_axis, durations), np.searchsorted(mass_axis, masses)] = values
+    return mass_axis, duration_axis, grid
 
 
-def _infeasible(rows: list[dict[str, str]]) -> list[tuple[float, float]]:
-    marked = []
-    for r in rows:
-        if r.get("error") or r.get("sim_feasible", "True") == "False":
-            marked.append((float(r["tray_mass"]), float(r["duration"])))
-    return marked
-
-
-def plot_sweep(rows: list[dict[str, str]], path: str | os.PathLike[str], title: str = "") -> None:
-    """One heat map per quantity present in the rows; crosses mark failed or infeasible points.
+def sweep_figure(result: SweepResult, title: str = "") -> Figure:
+    """One titled heat map per quantity the rows hold; red crosses mark failed or infeasible points.
 
     With several methods, distances or pivot heights in the file, the first combination is drawn.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     from matplotlib.colors import LogNorm
 
-    first: dict[str, Any] = {k: rows[0][k] for k in ("method", "distance", "pivot_height")}
-    rows = [r for r in rows if all(r[k] == v for k, v in first.items())]
-    panels = [p for p in PANELS if any(r.get(p[0]) not in ("", None) for r in rows)]
-    if (
-        panels and panels[0][0] == "sim_residual_elevation_mm"
-    ):  # with --sim, MuJoCo's residual stands first
-        panels = [panels[0], *panels[2:]]
-    fig, axes = plt.subplots(1, max(len(panels), 1), figsize=(4.2 * max(len(panels), 1), 3.6))
+    first = {k: result.text(k)[0] for k in ("method", "distance", "pivot_height")}
+    keep = np.logical_and.reduce([result.text(k) == v for k, v in first.items()])
+    masses, durations = result.column("tray_mass")[keep], result.column("duration")[keep]
+    panels = [p for p in PANELS if p[0] in result.columns and np.any(result.text(p[0])[keep] != "")]
+    if panels and panels[0][0] == "sim_residual_elevation_mm":  # MuJoCo's residual replaces the
+        panels = [panels[0], *panels[2:]]  # linear check's
+    fig, axes = plt.subplots(1, max(len(panels), 1), figsize=(4.2 * max(len(panels), 1), 3.8))
     axes = np.atleast_1d(axes)
-    marked = _infeasible(rows)
+    marked = result.failed[keep]
+    if "sim_feasible" in result.columns:
+        marked |= result.text("sim_feasible")[keep] == "False"
     for ax, (column, label, log) in zip(axes, panels, strict=False):
-        masses, durations, values = _grid(rows, column)
+        mass_axis, duration_axis, values = _grid(masses, durations, result.column(column)[keep])
         positive = values[np.isfinite(values) & (values > 0)]
         norm = LogNorm(positive.min(), positive.max()) if log and positive.size else None
-        mesh = ax.pcolormesh(masses, durations, values, shading="nearest", norm=norm)
+        mesh = ax.pcolormesh(mass_axis, duration_axis, values, shading="nearest", norm=norm)
         fig.colorbar(mesh, ax=ax, label=label)
-        if marked:
-            ax.plot(*zip(*marked, strict=True), "x", color="red", label="infeasible / failed")
+        ax.set_title(label.rsplit(" [", 1)[0], fontsize=9)
+        if marked.any():
+            ax.plot(
+                masses[marked], durations[marked], "x", color="red", label="infeasible / failed"
+            )
+            ax.legend(loc="upper right", fontsize=7)
         ax.set_xlabel("tray mass m_T [kg]")
         ax.set_ylabel("duration [s]")
-    if marked:
-        axes[0].legend(loc="upper right", fontsize=7)
     fig.suptitle(
         title
-        or f"sweep: method {first['method']}, distance {first['distance']} m, L_P {first['pivot_height']} m"
+        or f"Sweep: method {first['method']}, distance {first['distance']} m, "
+        f"L_P {first['pivot_height']} m"
     )
     fig.tight_layout()
-    save_figure(fig, path, dpi=120)
-    plt.close(fig)
+    return fig
+
+
+def plot_sweep(result: SweepResult, path: str | os.PathLike[str], title: str = "") -> None:
+    """The heat maps of :func:`sweep_figure` written to ``path``."""
+    save(sweep_figure(result, title), path)

@@ -166,6 +166,7 @@ def _cell(value: Any) -> str:
 
 
 def read_rows(path: str | os.PathLike[str]) -> list[dict[str, str]]:
-    """All rows of a sweep file as dicts of text (for plots and tests), after its header lines."""
-    with Path(path).open(newline="") as handle:
-        return list(csv.DictReader(line for line in handle if not line.startswith("#")))
+    """All rows of a sweep file as dicts of text, after its header lines."""
+    from sloshtray.sim.sweep.result import SweepResult
+
+    return SweepResult.read(path).to_record()
