@@ -10,7 +10,7 @@ import numpy as np
 
 from sloshtray.control.plan_summary import wall_elevation
 from sloshtray.control.planner import Plan
-from sloshtray.files import save_figure
+from sloshtray.figures import pyplot, save
 from sloshtray.identification.pendulum_model import PendulumModel
 
 if TYPE_CHECKING:
@@ -24,34 +24,20 @@ def _wall_elevation_mm(model: PendulumModel, plan: Plan) -> np.ndarray | None:
 
 def plot_plan(model: PendulumModel, plan: Plan, path: str | os.PathLike[str]) -> None:
     """The figure of one plan (:func:`plan_figure`) as a PNG at ``path``."""
-    _save(plan_figure(model, plan), path)
+    save(plan_figure(model, plan), path)
 
 
 def plot_comparison(
     model: PendulumModel, plans: Sequence[Plan], path: str | os.PathLike[str]
 ) -> None:
     """The figure of several plans (:func:`comparison_figure`) as a PNG at ``path``."""
-    _save(comparison_figure(model, plans), path)
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _save(fig: Figure, path: str | os.PathLike[str]) -> None:
-    save_figure(fig, path, dpi=120)
-    _pyplot().close(fig)
+    save(comparison_figure(model, plans), path)
 
 
 def plan_figure(model: PendulumModel, plan: Plan) -> Figure:
     """Pivot and container-origin path, pitch, each pendulum angle and the wall elevation Δη over
     time (Fig. 9, top rows; Δη with an elevation output)."""
-    plt = _pyplot()
+    plt = pyplot()
 
     trajectory = plan.trajectory
     n = trajectory.angles.shape[1]
@@ -96,7 +82,7 @@ def _shown_points(points: np.ndarray) -> list[int]:
 def comparison_figure(model: PendulumModel, plans: Sequence[Plan]) -> Figure:
     """All methods overlaid: origin path, pitch, φ_1, wall elevation, and the residual amplitudes
     (bars, each naming its largest mode)."""
-    plt = _pyplot()
+    plt = pyplot()
 
     fig, axes = plt.subplots(5, 1, figsize=(8, 12))
     for plan in plans:
