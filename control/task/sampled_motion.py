@@ -93,3 +93,11 @@ def sampled_response(
     angles = np.stack([r[0] for r in responses], axis=-1)
     rates = np.stack([r[1] for r in responses], axis=-1)
     return angles, rates, force
+
+
+def wall_elevation(model: PendulumModel, angles: np.ndarray, force: np.ndarray) -> np.ndarray:
+    """max over the wall of |Δη| (T,) [m] of both axes' pendulum angles (T, N, 2) under f' (T, 3),
+    tilt frame: the m = 1 field of each axis, hypot of the two (the largest over the perimeter)."""
+    assert model.elevation is not None
+    per_axis = [model.elevation.evaluate(angles[..., a], force[:, a], model.g) for a in range(2)]
+    return np.hypot(*per_axis).max(axis=1)

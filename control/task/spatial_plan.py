@@ -33,6 +33,7 @@ from sloshtray.control.planner import TimedPlan, check_sample_rate, linear_check
 from sloshtray.control.slosh_measures import amplitude as slosh_amplitude
 from sloshtray.control.slosh_measures import first_mode_period, slosh_windows
 from sloshtray.control.task import jets
+from sloshtray.control.task.sampled_motion import wall_elevation
 from sloshtray.control.task.task import Task
 from sloshtray.control.task.time_law import compose, time_law
 from sloshtray.control.task.vertical_check import linear_check_with_vertical
@@ -359,18 +360,6 @@ def amplitude(model: PendulumModel, angles: np.ndarray, rates: np.ndarray) -> np
     return np.hypot(*(slosh_amplitude(angles[..., a], rates[..., a], omega) for a in range(2)))
 
 
-def _elevation(
-    model: PendulumModel, trajectory: SpatialTrajectory, angles: np.ndarray
-) -> np.ndarray:
-    """max over the wall of |Δη| (T,) [m]: the m = 1 field of both axes, hypot of the two."""
-    assert model.elevation is not None
-    per_axis = [
-        model.elevation.evaluate(angles[..., a], trajectory.specific_force[:, a], model.g)
-        for a in range(2)
-    ]
-    return np.hypot(*per_axis).max(axis=1)
-
-
 def _summary(
     model: PendulumModel,
     plan_design: Design,
@@ -412,7 +401,7 @@ def _summary(
     if after.any():
         summary["residual_rad_constant_g"] = constant_g[after].max(axis=0).tolist()
     if model.elevation is not None:
-        eta = _elevation(model, trajectory, trajectory.angles)
+        eta = wall_elevation(model, trajectory.angles, trajectory.specific_force)
         summary["peak_elevation_mm"] = float(eta[during].max() * 1e3)
         if after.any():
             summary["residual_elevation_mm"] = float(eta[after].max() * 1e3)
