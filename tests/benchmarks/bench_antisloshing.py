@@ -3,13 +3,24 @@
 For each of the six shipped trajectories (assets/data/antisloshing/traces/*_trajectory.csv, 500 Hz,
 1 s at rest, the motion, rest) the path's geometry (the tool point's positions) becomes a task
 (``path``, fitted by the degree-9 B-spline) re-timed slosh-free by the virtual tray in the same
-duration; both, theirs (the commanded poses as given, their tilt included) and ours, run through the
-same ``cylinder49`` model (the measured cylinder: R = 49 mm, h = 78 mm) in the linear model of both
-horizontal axes (:mod:`sloshtray.control.task.sampled_motion`), the residual over three first-mode
-periods after the move and the peak during it, as wall elevation [mm]. ``--scale`` shrinks both
-paths alike about their start (default 1: the real size).
+duration; both, theirs (the commanded poses with their own timing, their tilt included) and ours, run
+through the same ``cylinder49`` model (the measured cylinder: R = 49 mm, h = 78 mm):
 
-    python tests/benchmarks/bench_antisloshing.py [--scale 1.0] [--stems STEM,...]
+- linear: the linear model of both horizontal axes under each sampled motion
+  (:mod:`sloshtray.control.task.sampled_motion`);
+- MuJoCo: an episode on the UR3e of each (``run_episode``: theirs as a plan of the given timing,
+  :mod:`sloshtray.control.task.given_timing`; ours the planned task), at 1 kHz.
+
+Residual over three first-mode periods after the move and peak during it, as wall elevation [mm].
+``--scale`` shrinks both paths alike about their start (default 0.35: at 0.5 the UR3e cannot drive
+the upstream timing of ``RD_2D`` within its joint speed limits wherever the circle is placed, at 0.4
+that of ``Tilt_TRD``); both are placed with their bounding box's centre at ``CENTRE`` (the glass
+bottom stays above the table). The upstream yaw (the tool turns with the
+path, up to 900 degrees) is left out of both: the liquid of the axisymmetric cylinder does not follow
+it (the linear model holds in the frame that does not yaw, so its figures are unchanged), and 900
+degrees is beyond the UR3e's wrist range.
+
+    python tests/benchmarks/bench_antisloshing.py [--scale 0.35] [--ramp F] [--stems STEM,...] [--linear]
 """
 
 from __future__ import annotations
@@ -21,18 +32,23 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from sloshtray.control.slosh_measures import first_mode_period, peak_and_residual
+from sloshtray.control.task.given_timing import given_timing_plan
 from sloshtray.control.task.path import fitted_to_samples
-from sloshtray.control.task.sampled_motion import sampled_response
-from sloshtray.control.task.spatial_plan import plan_task
+from sloshtray.control.task.sampled_motion import sampled_response, tilt_frames, wall_elevation
+from sloshtray.control.task.spatial_plan import SpatialPlan, plan_task
 from sloshtray.control.task.task import Task
 from sloshtray.defaults import RESIDUAL_PERIODS
 from sloshtray.errors import InputError
-from sloshtray.identification.model_source import load_model
+from sloshtray.identification.model_source import container_of, load_model
+from sloshtray.identification.pendulum_model import PendulumModel
 from sloshtray.resources import asset_path
 
 TRACES = asset_path("data", "antisloshing", "traces")
-PLACE = np.array([0.30, 0.0, 0.25])  # [m] where the path starts (the model does not see it)
+CENTRE = np.array([0.30, 0.05, 0.14])  # [m] the paths' bounding-box centre, UR3e base frame
+SCALE = 0.35  # the paths shrunk about their start into the UR3e's reach and speed limits
 TOLERANCE = 0.2  # [m] the deviation is reported, not bounded here
+BARS = (1 / 20, 1 / 5)  # ours against theirs: residual, peak
+MODEL = "cylinder49"
 
 
 def read_trajectory(path: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -52,27 +68,28 @@ def motion_window(t: np.ndarray, positions: np.ndarray, rotations: np.ndarray) -
 def elevation_figures(model, t, positions, rotations, duration) -> tuple[float, float]:
     """Peak during the move and residual after it [mm] of the wall elevation, both axes."""
     angles, _, force = sampled_response(model, t, positions, rotations)
-    eta = np.hypot(
-        *(model.elevation.evaluate(angles[..., a], force[:, a], model.g) for a in range(2))
-    ).max(axis=1)
+    eta = wall_elevation(model, angles, force)
     peak, residual = peak_and_residual(t, eta, duration, first_mode_period(model))
     return 1e3 * float(peak), 1e3 * float(residual)
 
 
-def compare(model, stem: str, scale: float, ramp: float | None = None) -> dict[str, float]:
-    """Theirs and ours of one path: duration, peak and residual [mm], our tilt and deviation; ours
-    on the polynomial time law (29), or on the cruise law with speed ramps of ``ramp`` x T."""
+def plans(
+    model: PendulumModel, stem: str, scale: float, ramp: float | None = None
+) -> tuple[SpatialPlan, SpatialPlan, SpatialPlan]:
+    """Theirs (the upstream timing, as given), ours (the tray's re-timing in the same duration) and
+    upright on our time law, of one path scaled by ``scale`` and centred on CENTRE; ours on the
+    polynomial time law (29), or on the cruise law with speed ramps of ``ramp`` x T."""
     t, positions, rotations = read_trajectory(TRACES / f"{stem}_trajectory.csv")
     first, last = motion_window(t, positions, rotations)
-    duration = float(t[last] - t[first])
     hold = RESIDUAL_PERIODS * first_mode_period(model) + 0.2
     dt = float(t[1] - t[0])
-    rest = int(np.ceil(hold / dt))
     keep = slice(first, last + 1)
-    theirs_t = np.arange(last - first + 1 + rest) * dt
-    pad = np.arange(last - first + 1 + rest).clip(max=last - first)
-    placed = PLACE + scale * (positions[keep] - positions[first])
-    theirs = elevation_figures(model, theirs_t, placed[pad], rotations[keep][pad], duration)
+    scaled = scale * (positions[keep] - positions[first])
+    placed = scaled + CENTRE - 0.5 * (scaled.min(axis=0) + scaled.max(axis=0))
+    tilt, _ = tilt_frames(rotations[keep])  # the yaw left out (module docstring)
+    theirs = given_timing_plan(
+        model, np.arange(last - first + 1) * dt, placed, tilt, name=stem, hold=hold
+    )
     geometry = fitted_to_samples(placed)
     task = Task(
         stem,
@@ -81,58 +98,113 @@ def compare(model, stem: str, scale: float, ramp: float | None = None) -> dict[s
         None,
         np.zeros((0, 3)),
         geometry,
-        duration,
+        theirs.duration,
         False,
         TOLERANCE,
         ramp,
     )
-    plan = plan_task(model, task, sample_rate=1.0 / dt, hold=hold)
+    ours = plan_task(model, task, sample_rate=1.0 / dt, hold=hold)
+    upright = plan_task(model, task, method="upright", sample_rate=1.0 / dt, hold=hold)
+    return theirs, ours, upright
+
+
+def linear_figures(model: PendulumModel, plan: SpatialPlan) -> tuple[float, float]:
+    """Peak and residual [mm] of the plan's container motion, sampled, in the linear model."""
     tr = plan.trajectory
-    ours = elevation_figures(model, tr.t, tr.container_origin(), tr.container_rotation(), duration)
-    upright = plan_task(model, task, method="upright", sample_rate=1.0 / dt, hold=hold).trajectory
-    law = elevation_figures(
-        model, upright.t, upright.container_origin(), upright.container_rotation(), duration
+    return elevation_figures(
+        model, tr.t, tr.container_origin(), tr.container_rotation(), tr.duration
     )
+
+
+def compare(model, stem: str, scale: float, ramp: float | None = None) -> dict[str, float]:
+    """Theirs and ours of one path, linear: duration, peak and residual [mm], our tilt and deviation."""
+    theirs, ours, upright = plans(model, stem, scale, ramp)
+    theirs_figures, ours_figures = linear_figures(model, theirs), linear_figures(model, ours)
     return {
-        "upright_residual": law[1],
-        "duration": duration,
-        "theirs_peak": theirs[0],
-        "theirs_residual": theirs[1],
-        "ours_peak": ours[0],
-        "ours_residual": ours[1],
-        "tilt": plan.summary["max_pitch"],
-        "deviation_mm": plan.summary["max_deviation_mm"],
+        "upright_residual": linear_figures(model, upright)[1],
+        "duration": theirs.duration,
+        "theirs_peak": theirs_figures[0],
+        "theirs_residual": theirs_figures[1],
+        "ours_peak": ours_figures[0],
+        "ours_residual": ours_figures[1],
+        "tilt": ours.summary["max_pitch"],
+        "deviation_mm": ours.summary["max_deviation_mm"],
     }
+
+
+def episode_figures(model: PendulumModel, plan: SpatialPlan, profile) -> tuple[float, float] | str:
+    """Peak and residual [mm] of the plan's UR3e episode in MuJoCo, or the sentence of its refusal
+    (or of the check it failed: saturated torques, a contact, tracking beyond 1 mm)."""
+    from sloshtray.sim.episode.run import EpisodeOptions, run_episode
+
+    try:
+        result = run_episode(model, plan, profile, options=EpisodeOptions(pose_rate=0.0))
+    except InputError as error:
+        return str(error)
+    record = result.record
+    if record["max_torque_ratio"] >= 1:
+        return f"the joint torques saturate ({record['max_torque_ratio']:.3g} x the limit)"
+    if record["arm_contact_seconds"] > 0:
+        return f"the arm touches itself or the table ({record['arm_contact_seconds']:.3g} s)"
+    if record["max_tracking_error_mm"] > 1.0:
+        return f"tracking error {record['max_tracking_error_mm']:.3g} mm"
+    return record["peak_elevation_mm"], record["residual_elevation_mm"]
+
+
+def _pair(figures: tuple[float, float] | str) -> str:
+    return figures if isinstance(figures, str) else f"{figures[0]:.3g} / {figures[1]:.3g}"
+
+
+def _ratios(ours: tuple[float, float] | str, theirs: tuple[float, float] | str) -> str:
+    """residual and peak ratios, ours / theirs, and whether both bars hold."""
+    if isinstance(ours, str) or isinstance(theirs, str):
+        return "-"
+    residual, peak = ours[1] / theirs[1], ours[0] / theirs[0]
+    met = "met" if residual <= BARS[0] and peak <= BARS[1] else "missed"
+    return f"{_fraction(residual)}, {_fraction(peak)} ({met})"
+
+
+def _fraction(ratio: float) -> str:
+    """1/n below one, else the ratio itself."""
+    return f"1/{1 / ratio:.3g}" if ratio < 1 else f"{ratio:.3g}"
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--scale", type=float, default=1.0)
+    parser.add_argument("--scale", type=float, default=SCALE)
     parser.add_argument("--ramp", type=float, default=None, help="cruise time law ramp fraction")
     parser.add_argument("--stems", default=None, help="comma list (default: all six)")
+    parser.add_argument("--linear", action="store_true", help="the linear model only (no MuJoCo)")
     args = parser.parse_args()
-    model = load_model("cylinder49")
+    model = load_model(MODEL)
+    profile = container_of(model, MODEL, "the episode needs for the glass").rim_profile()
     stems = (
         args.stems.split(",")
         if args.stems
         else sorted(p.name.removesuffix("_trajectory.csv") for p in TRACES.glob("*_trajectory.csv"))
     )
     print(
-        "| path | T [s] | theirs: peak / residual [mm] | tray: peak / residual [mm] | tray/theirs: "
-        "residual, peak | upright on our time law: residual [mm] | tray tilt [rad] | deviation [mm] |"
+        "| path | T [s] | linear: theirs, peak / residual [mm] | tray | tray/theirs: residual, peak "
+        "| MuJoCo: theirs | tray | tray/theirs | upright on our time law, linear residual [mm] "
+        "| tray tilt [rad] | deviation [mm] |"
     )
-    print("|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for stem in stems:
         try:
-            r = compare(model, stem, args.scale, args.ramp)
+            theirs, ours, upright = plans(model, stem, args.scale, args.ramp)
         except InputError as error:
             print(f"| `{stem}` | not re-timed: {error} |", flush=True)
             continue
+        linear = [linear_figures(model, plan) for plan in (theirs, ours)]
+        if args.linear:
+            sim = ["-", "-"]
+        else:
+            sim = [episode_figures(model, plan, profile) for plan in (theirs, ours)]
         print(
-            f"| `{stem}` | {r['duration']:.2f} | {r['theirs_peak']:.3g} / {r['theirs_residual']:.3g} | "
-            f"{r['ours_peak']:.3g} / {r['ours_residual']:.3g} | "
-            f"{r['ours_residual'] / r['theirs_residual']:.2g}, {r['ours_peak'] / r['theirs_peak']:.2g} | "
-            f"{r['upright_residual']:.3g} | {r['tilt']:.3f} | {r['deviation_mm']:.3g} |",
+            f"| `{stem}` | {theirs.duration:.2f} | {_pair(linear[0])} | {_pair(linear[1])} | "
+            f"{_ratios(linear[1], linear[0])} | {_pair(sim[0])} | {_pair(sim[1])} | "
+            f"{_ratios(sim[1], sim[0])} | {linear_figures(model, upright)[1]:.3g} | "
+            f"{ours.summary['max_pitch']:.3f} | {ours.summary['max_deviation_mm']:.3g} |",
             flush=True,
         )
 
