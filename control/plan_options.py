@@ -65,6 +65,22 @@ def add_plan_arguments(
     )
 
 
+def add_fastest_limits(parser: argparse.ArgumentParser, applies_to: str = "--fastest") -> None:
+    """--max-pitch and --max-acceleration: the limits of the fastest duration (``applies_to``)."""
+    parser.add_argument(
+        "--max-pitch",
+        type=float,
+        default=defaults.MAX_PITCH,
+        help=f"limit for {applies_to} [rad] ({defaults.MAX_PITCH:g})",
+    )
+    parser.add_argument(
+        "--max-acceleration",
+        type=float,
+        default=defaults.MAX_ACCELERATION,
+        help=f"limit for {applies_to} [m/s^2] ({defaults.MAX_ACCELERATION:g})",
+    )
+
+
 def move_duration(args: argparse.Namespace) -> float:
     """--duration as given, else the default (None tells a task to keep its own duration)."""
     return defaults.DURATION if args.duration is None else args.duration

@@ -13,11 +13,16 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from dataclasses import asdict, replace
 from typing import TYPE_CHECKING
 
 from sloshtray import defaults
 from sloshtray.arguments import float_list, positive_float
-from sloshtray.control.plan_options import add_plan_arguments, plan_from_arguments
+from sloshtray.control.plan_options import (
+    add_fastest_limits,
+    add_plan_arguments,
+    plan_from_arguments,
+)
 from sloshtray.control.task import task_options
 from sloshtray.defaults import RESIDUAL_PERIODS
 from sloshtray.errors import InputError
@@ -73,6 +78,7 @@ def add_task_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--direction", type=float_list, default=None, help="x,y of the motion")
     parser.add_argument("--wall-thickness", type=float, default=defaults.WALL_THICKNESS)
     task_options.add_task_arguments(parser, with_start=False)
+    add_fastest_limits(parser, "a task of 'fastest = true'")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -134,6 +140,7 @@ def prepare_task(
     from sloshtray.control.slosh_measures import first_mode_period
     from sloshtray.control.task.spatial_plan import plan_task
     from sloshtray.identification.model_source import container_of, load_model, require_axisymmetric
+    from sloshtray.sim.cli.task_plan import fastest_task_duration
     from sloshtray.sim.robot.task_reach import check_task_reach
     from sloshtray.sim.robot.workspace import TaskPlacement
 
@@ -155,12 +162,16 @@ def prepare_task(
     if task is not None:
         if args.direction is not None:
             raise InputError("--direction is for the straight line; a task gives its own path.")
-        if task.fastest:
-            raise InputError(
-                "The episode of a task needs its duration: find the fastest with "
-                "`sloshtray plan MODEL --task FILE --fastest`, then pass --duration."
-            )
         check_task_reach(task, robot)
+        bound = None
+        if task.fastest:
+            options = {
+                "tray_mass": args.tray_mass,
+                "pivot_height": args.pivot_height,
+                "control_modes": args.control_modes,
+            }
+            duration, bound = fastest_task_duration(args, model, task, options, robot)
+            task = replace(task, duration=duration, fastest=False)
         plan = plan_task(
             model,
             task,
@@ -171,6 +182,9 @@ def prepare_task(
             sample_rate=args.sample_rate,
             hold=args.hold,
         )
+        if bound is not None:
+            plan.summary["fastest_bound"] = asdict(bound)
+            print(f"fastest {args.method} task: {duration:.4g} s, bounded by {bound.describe()}")
         return model, container, None, plan
     placement = TaskPlacement.from_options(args.start, args.direction, args.distance, robot=robot)
     plan = plan_from_arguments(
@@ -207,6 +221,7 @@ def write_joint_files(
 
 def run(args: argparse.Namespace) -> int:
     """Plan, simulate, print the figures and write the requested files."""
+    from sloshtray.control.task.spatial_plan import SpatialPlan
     from sloshtray.sim.episode.glass_part import GlassOptions
     from sloshtray.sim.episode.run import EpisodeOptions, run_episode
     from sloshtray.sim.recording.write import write_episode_recording
@@ -240,6 +255,8 @@ def run(args: argparse.Namespace) -> int:
         model, plan, container.rim_profile(), placement=placement, options=options, robot=robot
     )
     record = {"model": args.model, "container": container.name, **result.record}
+    if isinstance(plan, SpatialPlan) and "fastest_bound" in plan.summary:
+        record["fastest_bound"] = plan.summary["fastest_bound"]
     if args.joints_out or args.urscript:
         joints = result.joint_trajectory
         write_joint_files(args, robot, (joints.t, joints.q, joints.qd), plan)

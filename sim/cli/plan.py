@@ -17,8 +17,12 @@ from collections.abc import Sequence
 from dataclasses import asdict, replace
 from typing import TYPE_CHECKING, Any
 
-from sloshtray import defaults
-from sloshtray.control.plan_options import add_plan_arguments, move_duration, plan_options
+from sloshtray.control.plan_options import (
+    add_fastest_limits,
+    add_plan_arguments,
+    move_duration,
+    plan_options,
+)
 from sloshtray.control.task.task_options import add_task_arguments, task_from_arguments
 from sloshtray.defaults import METHODS
 from sloshtray.errors import InputError
@@ -42,15 +46,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         fastest_help="shortest duration within --max-pitch/--max-acceleration and the robot's "
         "joint speed and torque limits",
     )
-    parser.add_argument(
-        "--max-pitch", type=float, default=defaults.MAX_PITCH, help="limit for --fastest [rad]"
-    )
-    parser.add_argument(
-        "--max-acceleration",
-        type=float,
-        default=defaults.MAX_ACCELERATION,
-        help="limit for --fastest [m/s^2]",
-    )
+    add_fastest_limits(parser)
     parser.add_argument(
         "--no-robot-limits",
         action="store_true",

@@ -12,12 +12,17 @@ from __future__ import annotations
 import argparse
 import math
 from dataclasses import asdict
+from typing import TYPE_CHECKING
 
 from sloshtray.control.task.fastest import fastest_task
 from sloshtray.control.task.spatial_plan import SpatialPlan, plan_task
 from sloshtray.control.task.task import Task
 from sloshtray.files import write_json
 from sloshtray.identification.pendulum_model import PendulumModel
+
+if TYPE_CHECKING:
+    from sloshtray.control.plan_limits import LimitUse
+    from sloshtray.sim.robot.description import RobotDescription
 
 
 def _print(plan: SpatialPlan) -> None:
@@ -57,31 +62,46 @@ def _print(plan: SpatialPlan) -> None:
         print(f"{label:<18}{value}")
 
 
+def fastest_task_duration(
+    args: argparse.Namespace,
+    model: PendulumModel,
+    task: Task,
+    options: dict,
+    robot: RobotDescription | None,
+) -> tuple[float, LimitUse]:
+    """The fastest duration of ``task`` within --max-pitch, --max-acceleration, its tolerance and,
+    with ``robot``, that robot's joint speed and torque limits along the whole path (IK and inverse
+    dynamics at the episode's control rate); and the limit that bounds it."""
+    check = None
+    if robot is not None:
+        from sloshtray.sim.robot.task_reach import TaskFeasibility
+
+        check = TaskFeasibility.for_model(args.model, model, robot)
+    return fastest_task(
+        model,
+        task,
+        method=args.method,
+        max_pitch=args.max_pitch,
+        max_acceleration=args.max_acceleration,
+        check=check,
+        limit_uses=None if check is None else check.limit_uses,
+        sample_rate=args.sample_rate if check is None else check.sample_rate,
+        **options,
+    )
+
+
 def run_task_plan(args: argparse.Namespace, model: PendulumModel, task: Task, options: dict) -> int:
     """Plan the task (fastest if asked), print, write the requested files."""
-    check = None
+    robot = None
     if not args.no_robot_limits:
         from sloshtray.sim.robot.robot_options import robot_from_arguments
-        from sloshtray.sim.robot.task_reach import TaskFeasibility, check_task_reach
+        from sloshtray.sim.robot.task_reach import check_task_reach
 
         robot = robot_from_arguments(args)
         check_task_reach(task, robot)
-        if task.fastest:
-            check = TaskFeasibility.for_model(args.model, model, robot)
     duration, bound = task.duration, None
-    rate = args.sample_rate if check is None else check.sample_rate
     if task.fastest:
-        duration, bound = fastest_task(
-            model,
-            task,
-            method=args.method,
-            max_pitch=args.max_pitch,
-            max_acceleration=args.max_acceleration,
-            check=check,
-            limit_uses=None if check is None else check.limit_uses,
-            sample_rate=rate,
-            **options,
-        )
+        duration, bound = fastest_task_duration(args, model, task, options, robot)
     plan = plan_task(
         model, task, method=args.method, duration=duration, sample_rate=args.sample_rate, **options
     )
