@@ -32,3 +32,15 @@ def save(fig: Figure, path: str | os.PathLike[str], dpi: int = 120) -> None:
         save_figure(fig, path, dpi=dpi)
     finally:
         pyplot().close(fig)
+
+
+def mark_end_of_move(ax: Any, duration: float) -> None:
+    """The end of the move [s] as a labelled grey vertical line."""
+    ax.axvline(duration, color="0.6", lw=0.8, label="end of the move")
+
+
+def legend(ax: Any, **options: Any) -> None:
+    """The axes' legend with one entry per label (lines drawn in groups share one label)."""
+    handles, labels = ax.get_legend_handles_labels()
+    unique = dict(zip(labels, handles, strict=True))
+    ax.legend(list(unique.values()), list(unique), **options)

@@ -1,4 +1,5 @@
-"""Plots of planned moves: one plan like the paper's Fig. 9 (top rows), or all methods side by side."""
+"""Plots of planned moves: one plan like the paper's Fig. 9 (top rows), all methods side by side, or
+a trajectory checked on another model (``evaluate --plot``)."""
 
 from __future__ import annotations
 
@@ -10,11 +11,13 @@ import numpy as np
 
 from sloshtray.control.plan_summary import wall_elevation
 from sloshtray.control.planner import Plan
-from sloshtray.figures import pyplot, save
+from sloshtray.figures import mark_end_of_move, pyplot, save
 from sloshtray.identification.pendulum_model import PendulumModel
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
+
+    from sloshtray.control.trajectory import Trajectory
 
 
 def _wall_elevation_mm(model: PendulumModel, plan: Plan) -> np.ndarray | None:
@@ -62,7 +65,7 @@ def plan_figure(model: PendulumModel, plan: Plan) -> Figure:
             axes[-1].plot(t, eta[:, k], label=f"at ({x:.1f}, {y:.1f}) mm")
         axes[-1].set_ylabel(r"wall $\Delta\eta$ [mm]")
     for ax in axes:
-        ax.axvline(trajectory.duration, color="0.6", lw=0.8, label="end of the move")
+        mark_end_of_move(ax, trajectory.duration)
         ax.grid(alpha=0.3)
         ax.legend(loc="lower right", fontsize=7)
     axes[-1].set_xlabel("time [s]")
@@ -112,8 +115,43 @@ def comparison_figure(model: PendulumModel, plans: Sequence[Plan]) -> Figure:
     axes[4].set_title("Residual after the move: the largest mode of each method", fontsize=9)
     fig.suptitle(f"Methods compared, {plans[0].trajectory.duration:g} s move")
     for ax in axes[:4]:
-        ax.axvline(plans[0].trajectory.duration, color="0.6", lw=0.8, label="end of the move")
+        mark_end_of_move(ax, plans[0].trajectory.duration)
         ax.legend(fontsize=7, ncol=3)
         ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def plot_evaluation(
+    model: PendulumModel, trajectory: Trajectory, path: str | os.PathLike[str], title: str
+) -> None:
+    """The figure of :func:`evaluation_figure` written to ``path`` (``evaluate --plot``)."""
+    save(evaluation_figure(model, trajectory, title), path)
+
+
+def evaluation_figure(model: PendulumModel, trajectory: Trajectory, title: str) -> Figure:
+    """A trajectory checked on a model: the wall elevation Δη at its points and each mode's
+    amplitude over time (log), the end of the move marked."""
+    from sloshtray.control.slosh_measures import amplitude as mode_amplitude
+
+    plt = pyplot()
+    t = trajectory.t
+    amplitude = mode_amplitude(trajectory.angles, trajectory.angle_rates, model.natural_frequencies)
+    fig, axes = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
+    if model.elevation is not None:
+        eta = 1e3 * wall_elevation(model, trajectory)
+        for k in _shown_points(model.elevation.points):
+            x, y = 1e3 * model.elevation.points[k]
+            axes[0].plot(t, eta[:, k], label=f"at ({x:.1f}, {y:.1f}) mm")
+    axes[0].set_ylabel(r"wall elevation $\Delta\eta$ [mm]")
+    for i in range(amplitude.shape[1]):
+        axes[1].semilogy(t, np.maximum(amplitude[:, i], 1e-14), label=f"mode {i + 1}")
+    axes[1].set_ylabel("amplitude [rad]")
+    axes[1].set_xlabel("time [s]")
+    for ax in axes:
+        mark_end_of_move(ax, trajectory.duration)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="lower right")
+    fig.suptitle(f"Linear check: {title}", fontsize=10)
     fig.tight_layout()
     return fig

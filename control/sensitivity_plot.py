@@ -3,22 +3,26 @@
 from __future__ import annotations
 
 import os
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from sloshtray.control.sensitivity import INSENSITIVITY_FRACTION
-from sloshtray.files import save_figure
+from sloshtray.figures import pyplot, save
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 
 def plot_sensitivity(record: dict[str, Any], path: str | os.PathLike[str]) -> None:
+    """The figure of :func:`sensitivity_figure` written to ``path`` (``robustness --plot``)."""
+    save(sensitivity_figure(record), path)
+
+
+def sensitivity_figure(record: dict[str, Any]) -> Figure:
     """One panel per error kind (frequency, fill if present); a line per method, dashed when damped,
     and the 5 % of upright's residual that bounds the insensitivity band."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     kinds = [("frequency", "relative error of the first frequency [%]", 100.0)]
     if record["fill_errors_mm"]:
         kinds.append(("fill", "fill error [mm]", 1.0))
@@ -48,12 +52,12 @@ def plot_sensitivity(record: dict[str, Any], path: str | os.PathLike[str]) -> No
             )
         ax.set_xlabel(label)
         ax.set_ylabel("residual wall elevation [mm]")
+        ax.set_title(f"Residual against the {kind} error", fontsize=9)
         ax.grid(alpha=0.3, which="both")
-    axes[0][0].legend(fontsize=7, ncol=2)
+        ax.legend(fontsize=7, ncol=2)
     fig.suptitle(
-        f"{record['model']}: {record['distance']:g} m in {record['duration']:g} s, "
+        f"Robustness of {record['model']}: {record['distance']:g} m in {record['duration']:g} s, "
         f"damping {', '.join(str(z) for z in record['damping'])}"
     )
     fig.tight_layout()
-    save_figure(fig, path)
-    plt.close(fig)
+    return fig

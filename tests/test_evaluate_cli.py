@@ -54,6 +54,24 @@ def test_evaluate_on_the_plans_own_model_reports_what_plan_reported(files, capsy
         assert figures["pivot_height"] == pytest.approx(0.234 if method == "tray" else 0.0)
 
 
+def test_the_evaluation_figure_is_titled_and_every_line_labelled(files):
+    from figure_checks import assert_titled_and_labelled
+
+    from sloshtray.control.plan_plot import evaluation_figure
+    from sloshtray.control.trajectory import read_csv
+    from sloshtray.control.trajectory_check import rechecked
+
+    model = sloshtray.load_model(str(files / "off.json"))
+    trajectory = rechecked(model, read_csv(files / "tray.csv", model.g), np.zeros(3))
+    fig = evaluation_figure(model, trajectory, "tray.csv on off")
+    assert_titled_and_labelled(fig, "Linear check: tray.csv on off")
+    assert [line.get_label() for line in fig.axes[1].get_lines()][:3] == [
+        "mode 1",
+        "mode 2",
+        "mode 3",
+    ]
+
+
 def test_files_carry_schema_and_version_and_older_files_without_them_are_read(files, capsys):
     figures = _evaluate(files, files / "tray.csv", "cylinder.json", capsys)
     assert figures["schema"] == "sloshtray.evaluation/1"

@@ -44,6 +44,21 @@ def test_identify_writes_the_model_the_plots_and_prints_the_table(tmp_path, caps
     assert not list(tmp_path.glob(".*part*"))
 
 
+def test_the_transfer_function_figures_are_titled_and_name_the_modes():
+    from figure_checks import assert_titled_and_labelled
+
+    from sloshtray.identification.fit.region_study import region_study
+    from sloshtray.identification.fit.transfer_plot import region_figure, transfer_figure
+
+    result = identify("cylinder", mesh_size=float(MESH))  # the command's, cached
+    fig = transfer_figure(result)
+    assert_titled_and_labelled(fig, "Transfer functions of cylinder: FE and 3-pendulum model")
+    marks = [text.get_text() for text in fig.axes[0].texts]
+    assert marks[:3] == ["mode 1", "mode 2", "mode 3"]
+    fig = region_figure(result, region_study(result))
+    assert_titled_and_labelled(fig, "Region study of cylinder")
+
+
 @pytest.mark.parametrize(
     "arguments",
     [

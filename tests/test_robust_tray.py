@@ -10,6 +10,7 @@ import json
 
 import numpy as np
 import pytest
+from figure_checks import assert_titled_and_labelled
 from scipy.integrate import quad
 from scipy.special import jnp_zeros
 from scipy.stats import beta
@@ -18,6 +19,7 @@ from sloshtray.control.fill_error import refilled
 from sloshtray.control.planner import plan_maneuver
 from sloshtray.control.robust_time_law import null_coefficients, nulling_transition, rate_spectrum
 from sloshtray.control.sensitivity import insensitivity_band, with_frequency_error
+from sloshtray.control.sensitivity_plot import sensitivity_figure
 from sloshtray.control.trajectory_check import evaluate_trajectory
 from sloshtray.errors import InputError
 from sloshtray.identification.analytic import cylinder_model
@@ -160,6 +162,12 @@ def test_robustness_command_reidentifies_at_other_fills(tmp_path, capsys):
     assert robust[0] < tray[0] / 10 and robust[2] < tray[2] / 10
     band = record["methods"]["tray-robust"]["insensitivity"]["0"]
     assert band["low"] == -0.01 and band["high"] == 0.01 and not band["closed"]
+    fig = sensitivity_figure(record)  # `--plot`'s figure of the curves
+    assert_titled_and_labelled(fig, f"Robustness of {container}: 0.45 m in 1.6 s, damping 0")
+    assert [ax.get_title() for ax in fig.axes] == [
+        "Residual against the frequency error",
+        "Residual against the fill error",
+    ]
     capsys.readouterr()
     for fill, word in (("-20", "empties"), ("31", "overfills")):
         code = cli.main(

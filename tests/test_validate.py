@@ -104,6 +104,24 @@ def test_martini_upright_move_leaves_far_more_residual_slosh(martini):
     )
 
 
+def test_the_validation_figures_are_titled_and_every_line_labelled(martini):
+    from figure_checks import assert_titled_and_labelled
+
+    from sloshtray.control.validation.plot import snapshot_figure, validation_figure
+
+    tray = martini["tray"]
+    fig = validation_figure(tray.fe, tray.pendulum, tray.plan.duration, "martini: tray")
+    assert_titled_and_labelled(fig, "FE model against the pendulum model: martini: tray")
+    points = len(tray.fe.points)
+    assert len(fig.axes[2].get_lines()) == 2 * points + 1  # FE and pendulum per point, the end
+    fig = snapshot_figure(tray.fe, "martini: tray")
+    assert_titled_and_labelled(fig, "Free-surface elevation of the FE model: martini: tray")
+    assert [ax.get_title() for ax in fig.axes[:2]] == [
+        "t = 0.32 s",
+        "t = 0.64 s",
+    ]  # 1/5, 2/5 of 1.6 s
+
+
 def test_validate_command_writes_json_plot_and_snapshots(tmp_path, analytic_cylinder):
     record = model_to_dict(analytic_cylinder)
     record["container"]["source"] = "cylinder"

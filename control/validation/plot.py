@@ -3,12 +3,16 @@
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from sloshtray.control.pendulum_reactions import PendulumReactions
-from sloshtray.files import save_figure
+from sloshtray.figures import mark_end_of_move, pyplot, save
 from sloshtray.identification.fe.transient import FETransientResult
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 
 def plot_validation(
@@ -18,12 +22,15 @@ def plot_validation(
     duration: float,
     title: str = "",
 ) -> None:
-    """Force, dynamic torque and wall elevations of both models over time, written to ``path``."""
-    import matplotlib
+    """The figure of :func:`validation_figure` written to ``path``."""
+    save(validation_figure(fe, pendulum, duration, title), path)
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
+def validation_figure(
+    fe: FETransientResult, pendulum: PendulumReactions, duration: float, title: str = ""
+) -> Figure:
+    """Force, dynamic torque and wall elevations of both models over time (Fig. 9, lower rows)."""
+    plt = pyplot()
     fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True, constrained_layout=True)
     rows = [
         (fe.force_x, pendulum.force_x, "force $F_x$ [N]"),
@@ -44,26 +51,26 @@ def plot_validation(
                 1e3 * pendulum.elevation[:, k],
                 ":",
                 color=line[0].get_color(),
-                label="pendulum model" if k == 0 else None,
+                label=f"pendulum model at ({x * 1e3:.0f}, {y * 1e3:.0f}) mm",
             )
     ax.set_ylabel(r"elevation $\Delta\eta$ [mm]")
     ax.set_xlabel("time [s]")
     for ax in axes:
-        ax.axvline(duration, color="0.6", lw=0.8)
+        mark_end_of_move(ax, duration)
         ax.grid(alpha=0.3)
-        ax.legend(loc="upper right", fontsize=8)
-    if title:
-        fig.suptitle(title)
-    save_figure(fig, path, dpi=120)
-    plt.close(fig)
+        ax.legend(loc="upper right", fontsize=7, ncol=2)
+    fig.suptitle("FE model against the pendulum model" + (f": {title}" if title else ""))
+    return fig
 
 
 def plot_snapshots(path: str | os.PathLike[str], fe: FETransientResult, title: str = "") -> None:
-    """Relative surface elevation Δη [mm] over the free surface at the snapshot instants."""
-    import matplotlib
+    """The figure of :func:`snapshot_figure` written to ``path``."""
+    save(snapshot_figure(fe, title), path)
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+
+def snapshot_figure(fe: FETransientResult, title: str = "") -> Figure:
+    """Relative surface elevation Δη [mm] over the free surface at the snapshot instants."""
+    plt = pyplot()
     from matplotlib.ticker import MaxNLocator
     from matplotlib.tri import Triangulation
 
@@ -83,9 +90,7 @@ def plot_snapshots(path: str | os.PathLike[str], fe: FETransientResult, title: s
         ax.set_aspect("equal")
         ax.set_title(f"t = {time:.2f} s", fontsize=9)
         ax.set_xlabel("x [mm]")
-    axes[0, 0].set_ylabel("y [mm]")
+        ax.set_ylabel("y [mm]")
     fig.colorbar(image, ax=axes[0].tolist(), label=r"$\Delta\eta$ [mm]", ticks=MaxNLocator(7))
-    if title:
-        fig.suptitle(title)
-    save_figure(fig, path, dpi=120)
-    plt.close(fig)
+    fig.suptitle("Free-surface elevation of the FE model" + (f": {title}" if title else ""))
+    return fig

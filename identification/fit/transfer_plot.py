@@ -8,14 +8,18 @@ frequencies are dotted vertical lines (the excitable modes darker than the other
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from sloshtray.files import save_figure
+from sloshtray.figures import legend, pyplot, save
 from sloshtray.identification.fit.identify import IdentificationResult
 from sloshtray.identification.fit.region_study import RegionResult
 from sloshtray.identification.fit.transfer_data import TransferData, model_transfer_data
 from sloshtray.identification.pendulum_model import PendulumModel
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 LABELS = (
     r"$H_{xx}/s_{xx}$",
@@ -37,15 +41,32 @@ def _model_curve(model: PendulumModel, omega_max: float, pivot_height: float) ->
 
 
 def _mark_modes(ax, result: IdentificationResult, omega_max: float) -> None:
+    """The FE's natural frequencies as dotted lines, the excitable modes darker; each labelled (one
+    legend entry per kind) and the excitable ones numbered at the bottom, as the fit counts them."""
     scales = result.scales
+    number = 0
     for f, excitable in zip(result.fe.mode_frequencies_hz, result.fe.excitable, strict=True):
+        number += bool(excitable)
         if 2 * np.pi * f <= omega_max:
+            x = scales.frequency_parameter(2 * np.pi * f)
             ax.axvline(
-                scales.frequency_parameter(2 * np.pi * f),
+                x,
                 linestyle=":",
                 color="0.2" if excitable else "0.75",
                 linewidth=0.8,
+                label="FE natural frequency, excited"
+                if excitable
+                else "FE natural frequency, not excited",
             )
+            if excitable:
+                ax.annotate(
+                    f"mode {number}",
+                    (x, 0.0),
+                    xycoords=("data", "axes fraction"),
+                    xytext=(2, 3),
+                    textcoords="offset points",
+                    fontsize=7,
+                )
 
 
 def _limits(result: IdentificationResult, k: int) -> tuple[float, float]:
@@ -62,12 +83,13 @@ def _limits(result: IdentificationResult, k: int) -> tuple[float, float]:
 
 
 def plot_transfer_functions(result: IdentificationResult, path: str | os.PathLike[str]) -> None:
+    """The figure of :func:`transfer_figure` written to ``path``."""
+    save(transfer_figure(result), path, dpi=130)
+
+
+def transfer_figure(result: IdentificationResult) -> Figure:
     """H_xx, H_xφ, H_φφ of the FE (points; filled where fitted) and the model (lines), like Fig. 8."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     scales, fe = result.scales, result.fe
     omega_max = float(fe.plot.omega.max())
     curve = _model_curve(result.model, omega_max, result.pivot_height)
@@ -103,25 +125,26 @@ def plot_transfer_functions(result: IdentificationResult, path: str | os.PathLik
         ax.set_ylim(*_limits(result, k))
         ax.set_ylabel(LABELS[k])
         ax.grid(alpha=0.3)
-    axes[0].legend(loc="upper left", fontsize=8)
-    axes[0].set_title(
-        f"{result.model.container.get('name', '')}: FE and {result.model.n_pendulums}-pendulum model"
+        legend(ax, loc="upper left", fontsize=7)
+    fig.suptitle(
+        f"Transfer functions of {result.model.container.get('name', 'the container')}: FE and "
+        f"{result.model.n_pendulums}-pendulum model"
     )
     axes[-1].set_xlabel(r"$\Omega = \omega^2 \ell / g$" + f"  (ℓ = {scales.length * 1e3:.1f} mm)")
     fig.tight_layout()
-    save_figure(fig, path, dpi=130)
-    plt.close(fig)
+    return fig
 
 
 def plot_region_study(
     result: IdentificationResult, rows: list[RegionResult], path: str | os.PathLike[str]
 ) -> None:
+    """The figure of :func:`region_figure` written to ``path``."""
+    save(region_figure(result, rows), path, dpi=130)
+
+
+def region_figure(result: IdentificationResult, rows: list[RegionResult]) -> Figure:
     """H_xx/s_xx of the models identified from regions A, B, C and A,B,C against the FE, like Fig. 7."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     scales, fe = result.scales, result.fe
     omega_max = float(fe.plot.omega.max())
     fig, ax = plt.subplots(figsize=(7.5, 4.5))
@@ -159,7 +182,11 @@ def plot_region_study(
     ax.set_xlabel(r"$\Omega = \omega^2 \ell / g$")
     ax.set_ylabel(LABELS[0])
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    legend(ax, fontsize=7)
+    ax.set_title(
+        f"Region study of {result.model.container.get('name', 'the container')}: the models "
+        "identified from each frequency region (shaded)",
+        fontsize=9,
+    )
     fig.tight_layout()
-    save_figure(fig, path, dpi=130)
-    plt.close(fig)
+    return fig

@@ -10,13 +10,10 @@ from __future__ import annotations
 
 import argparse
 import math
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from sloshtray.errors import InputError
-from sloshtray.files import check_outputs, check_plot_path, save_figure, write_json
-
-if TYPE_CHECKING:  # the declarations stay light: numpy and the model load when the command runs
-    from sloshtray.identification.pendulum_model import PendulumModel
+from sloshtray.files import check_outputs, check_plot_path, write_json
 
 NAME = "evaluate"
 HELP = "run an existing trajectory CSV (plan --out) on any model: residual and peak slosh"
@@ -35,36 +32,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _format(values: Any) -> str:
     return "-" if values is None else " ".join(f"{v:9.2e}" for v in values)
-
-
-def _plot(model: PendulumModel, trajectory: Any, path: str) -> None:
-    """Wall elevation and the pendulum amplitudes over time (log), the end of the move marked."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    import numpy as np
-
-    from sloshtray.control.plan_summary import wall_elevation
-    from sloshtray.control.slosh_measures import amplitude as mode_amplitude
-
-    t = trajectory.t
-    amplitude = mode_amplitude(trajectory.angles, trajectory.angle_rates, model.natural_frequencies)
-    fig, axes = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
-    if model.elevation is not None:
-        axes[0].plot(t, 1e3 * wall_elevation(model, trajectory))
-    axes[0].set_ylabel(r"wall elevation $\Delta\eta$ [mm]")
-    for i in range(amplitude.shape[1]):
-        axes[1].semilogy(t, np.maximum(amplitude[:, i], 1e-14), label=f"mode {i + 1}")
-    axes[1].set_ylabel("amplitude [rad]")
-    axes[1].set_xlabel("time [s]")
-    axes[1].legend(fontsize=8)
-    for ax in axes:
-        ax.axvline(trajectory.duration, color="0.6", lw=0.8)
-        ax.grid(alpha=0.3)
-    fig.tight_layout()
-    save_figure(fig, path)
-    plt.close(fig)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -110,7 +77,10 @@ def run(args: argparse.Namespace) -> int:
             f"residual {figures['residual_elevation_mm']:.3g}"
         )
     if args.plot:
-        _plot(model, rechecked(model, trajectory, damping), args.plot)
+        from sloshtray.control.plan_plot import plot_evaluation
+
+        title = f"{args.trajectory} on {model.container.get('name', args.model)}"
+        plot_evaluation(model, rechecked(model, trajectory, damping), args.plot, title)
     if args.json:
         record = {
             "trajectory": args.trajectory,

@@ -60,7 +60,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Plan, run both models, print the figures of merit and write the requested files."""
     from sloshtray.control.validation.fe_check import validate_plan
-    from sloshtray.control.validation.plot import plot_snapshots, plot_validation
+    from sloshtray.control.validation.plot import plot_snapshots
     from sloshtray.identification.fe.model import build_fe_model
     from sloshtray.identification.fe.model_kind import default_model_kind
     from sloshtray.identification.model_source import resolve
@@ -93,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         write_json(args.json, record, schema="sloshtray.validation/1")
     if args.plot:
-        plot_validation(args.plot, result.fe, result.pendulum, plan.trajectory.duration, title)
+        result.plot(args.plot, title)
     if args.snapshots:
         plot_snapshots(args.snapshots, result.fe, title)
     return 0
