@@ -70,6 +70,23 @@ def liquid_matrices(
     return mass, model.stiffness_matrix(pivot_height)[np.ix_(keep, keep)]
 
 
+def loaded_matrices(
+    mass: np.ndarray, stiffness: np.ndarray, tray_mass: float, levers: np.ndarray, g: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Mass and stiffness (..., n, n) with the tray m_T [kg] at levers L̄_T (...,) [m] (20): a frozen
+    mass without inertia at depth L̄_T below the pivot."""
+    levers = np.asarray(levers, dtype=float)
+    n = mass.shape[0]
+    M = np.broadcast_to(mass, (*levers.shape, n, n)).copy()
+    K = np.broadcast_to(stiffness, (*levers.shape, n, n)).copy()
+    M[..., 0, 0] += tray_mass
+    M[..., 0, 1] -= tray_mass * levers
+    M[..., 1, 0] -= tray_mass * levers
+    M[..., 1, 1] += tray_mass * levers**2
+    K[..., 1, 1] += tray_mass * g * levers
+    return M, K
+
+
 def state_space(
     mass: np.ndarray,
     stiffness: np.ndarray,
@@ -82,15 +99,8 @@ def state_space(
     The tray adds m_T at lever L̄_T = L_P + L_T to the liquid's matrices like a frozen mass without
     inertia. Rows 1.. of M q̈ + K q = 0 with q̈_0 = ẍ_P given: M_θθ θ̈ = −K_θθ θ − M_θx ẍ_P (K_θx = 0).
     """
-    levers = np.asarray(levers, dtype=float)
+    M, K = loaded_matrices(mass, stiffness, tray_mass, levers, g)
     n = mass.shape[0]
-    M = np.broadcast_to(mass, (*levers.shape, n, n)).copy()
-    K = np.broadcast_to(stiffness, (*levers.shape, n, n)).copy()
-    M[..., 0, 0] += tray_mass
-    M[..., 0, 1] -= tray_mass * levers
-    M[..., 1, 0] -= tray_mass * levers
-    M[..., 1, 1] += tray_mass * levers**2
-    K[..., 1, 1] += tray_mass * g * levers
     rhs = np.concatenate([K[..., 1:, 1:], M[..., 1:, :1]], axis=-1)
     # Symmetric diagonal scaling first: the pendulum entries m_i l_i² span many decades.
     d = 1.0 / np.sqrt(np.diagonal(M[..., 1:, 1:], axis1=-2, axis2=-1))

@@ -4,6 +4,12 @@ For each L_T the left eigenvectors w of A(L_T) (21) are computed; the targeted m
 whose unit left eigenvector has the largest φ̇_1 component. ‖w_sᵀb‖² of (23) touches zero without a sign
 change, so the root finder works on the real, signed wᵀb instead: the eigenvector's complex phase is
 fixed by making its φ̇_1 component real and positive (for the undamped model wᵀb is then real).
+
+The root finder's wᵀb comes from the symmetric pencil of the undamped system instead of a general
+eigen solve of A: with K_θθ φ = ω² M_θθ φ (θ = [φ, φ_1..φ_N'], the x_P row dropped as in (21)), the
+left eigenvector of A for λ = iω is w = [0, iω v, 0, v] on [x_P, θ, ẋ_P, θ̇] with v = M_θθ φ (wᵀA = λwᵀ
+row by row), so wᵀb = −φᵀ M_θx and ‖w‖² = (1 + ω²)‖v‖²: one batched Cholesky and symmetric eigen
+solve, 10x cheaper, equal to the general route to round-off (tests).
 """
 
 from __future__ import annotations
@@ -17,7 +23,7 @@ from sloshtray.control.tray_system import (
     check_control_modes,
     check_tray,
     liquid_matrices,
-    state_space,
+    loaded_matrices,
     tray_system,
 )
 from sloshtray.errors import InputError
@@ -58,11 +64,24 @@ def _phase_fixed_modes(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarra
     return eigenvalues, vectors, np.argmax(np.abs(component), axis=-1)
 
 
-def _signed(A: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """The real, signed w_sᵀ b (...) of the φ_1-dominated mode (23) (w_s unit, φ̇_1 component > 0)."""
-    _, vectors, target = _phase_fixed_modes(A)
-    w = np.take_along_axis(vectors, target[..., None, None], axis=-1)[..., 0]
-    return np.einsum("...i,...i->...", w, b).real
+def _signed(M: np.ndarray, K: np.ndarray) -> np.ndarray:
+    """The real, signed w_sᵀ b (...) of the φ_1-dominated mode (23) (w_s unit, φ̇_1 component > 0),
+    from the tray-loaded mass and stiffness (..., n, n) by their symmetric pencil (module docstring)."""
+    mass, stiffness, coupling = M[..., 1:, 1:], K[..., 1:, 1:], M[..., 1:, 0]
+    # Symmetric diagonal scaling first (the pendulum entries m_i l_i² span many decades), then
+    # M_s = L Lᵀ: C = L⁻¹ K_s L⁻ᵀ has eigenvalues ω² and eigenvectors y, φ_s = L⁻ᵀ y, M_s φ_s = L y.
+    d = 1.0 / np.sqrt(np.diagonal(mass, axis1=-2, axis2=-1))
+    lower = np.linalg.cholesky(d[..., :, None] * mass * d[..., None, :])
+    half = np.linalg.solve(lower, d[..., :, None] * stiffness * d[..., None, :])
+    squared, y = np.linalg.eigh(np.linalg.solve(lower, np.swapaxes(half, -1, -2)))
+    v = (lower @ y) / d[..., :, None]  # v = M_θθ φ of each mode (columns), φ = d φ_s
+    scaled_coupling = np.linalg.solve(lower, (d * coupling)[..., None])[..., 0]
+    forcing = -np.einsum("...im,...i->...m", y, scaled_coupling)  # −φᵀ M_θx of each mode
+    norms = np.sqrt(1.0 + np.abs(squared)) * np.linalg.norm(v, axis=-2)  # ‖w‖ of each mode
+    component = v[..., 1, :] / norms  # the unit w's φ̇_1 entry (θ̇ = [φ̇, φ̇_1, ...])
+    target = np.argmax(np.abs(component), axis=-1)[..., None]
+    signed = np.sign(component) * forcing / norms
+    return np.take_along_axis(signed, target, axis=-1)[..., 0]
 
 
 def _hautus(system: TraySystem) -> tuple[float, float, float]:
@@ -106,8 +125,9 @@ def tune_tray_length(
     mass, stiffness = liquid_matrices(model, pivot_height, control_modes)
 
     def signed(lengths: np.ndarray) -> np.ndarray:
-        A, b, _, _ = state_space(mass, stiffness, tray_mass, pivot_height + lengths, model.g)
-        return _signed(A, b)
+        return _signed(
+            *loaded_matrices(mass, stiffness, tray_mass, pivot_height + lengths, model.g)
+        )
 
     values = signed(grid)
     scale = np.abs(values).max()

@@ -15,8 +15,8 @@ from scipy.special import j1, jnp_zeros
 
 from sloshtray.control.planner import fastest_duration, plan_maneuver
 from sloshtray.control.rest_to_rest import transition
-from sloshtray.control.tray_system import tray_system
-from sloshtray.control.tray_tuning import tune_tray_length
+from sloshtray.control.tray_system import liquid_matrices, state_space, tray_system
+from sloshtray.control.tray_tuning import _signed, tune_tray_length
 from sloshtray.errors import InputError
 from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.model_source import load_model
@@ -137,6 +137,27 @@ def test_flat_output_ode_gives_the_input(plans):
     y = tray.summary.pivot_distance * transition(t, tray.trajectory.duration, 6, flat.order + 1)
     by_states = flat.states(y[1:].T)[:, flat.coefficients.size // 2]  # ẍ_P from d/dt of (27)
     assert np.allclose(flat.input(y.T), by_states, atol=1e-9)
+
+
+def test_signed_coupling_of_the_symmetric_pencil_equals_the_left_eigenvector_of_a(model):
+    # The tuning's root function (the symmetric pencil K φ = ω² M φ) against the general eigen
+    # solve of A (21): w_sᵀ b of the unit left eigenvector with its φ̇_1 entry real and positive.
+    mass, stiffness = liquid_matrices(model, 0.234, 2)
+    levers = 0.234 + np.concatenate([np.linspace(0.0, 0.1, 40), np.geomspace(0.1, 5.0, 20)])
+    for tray_mass in (0.3, 2.0, 1e4):
+        A, b, M, K = state_space(mass, stiffness, tray_mass, levers, model.g)
+        eigenvalues, vectors = np.linalg.eig(np.swapaxes(A, 1, 2))
+        general = []
+        for values, w, forcing in zip(eigenvalues, vectors, b, strict=True):
+            w = w[:, values.imag > 0] / np.linalg.norm(w[:, values.imag > 0], axis=0)
+            rates_1 = w[A.shape[-1] // 2 + 2]  # the φ̇_1 entries
+            target = np.argmax(np.abs(rates_1))
+            general.append(
+                (w[:, target] * np.conj(rates_1[target]) / abs(rates_1[target])) @ forcing
+            )
+        general = np.asarray(general)
+        assert np.abs(general.imag).max() < 1e-12 * np.abs(general).max()  # undamped: real
+        np.testing.assert_allclose(_signed(M, K), general.real, atol=1e-13 * np.abs(general).max())
 
 
 def test_heavy_tray_collocates_with_the_first_pendulum(model):
