@@ -30,8 +30,8 @@ def matrices_from_wxyz(quaternions_wxyz: npt.ArrayLike) -> np.ndarray:
 
 
 def wxyz_from_matrix(rotation: npt.ArrayLike) -> np.ndarray:
-    """The unit quaternion (4,) in MuJoCo's (w, x, y, z) order of a rotation matrix (3, 3), w ≥ 0."""
-    quaternion = Rotation.from_matrix(np.asarray(rotation, dtype=float)[:3, :3]).as_quat(
+    """Unit quaternions (..., 4) in MuJoCo's (w, x, y, z) order of rotation matrices (..., 3, 3), w ≥ 0."""
+    quaternion = Rotation.from_matrix(np.asarray(rotation, dtype=float)[..., :3, :3]).as_quat(
         canonical=True, scalar_first=True
     )
     return quaternion

@@ -18,6 +18,10 @@ from sloshtray.files import read_csv_header
 from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.model_json import model_to_dict, write_model
 from sloshtray.sim.cli import main
+from sloshtray.sim.episode.run import EpisodeOptions
+from sloshtray.sim.episode.setup_cache import clear_setups
+from sloshtray.sim.robot.description import load_robot
+from sloshtray.sim.robot.spline_ik import forget_start_configurations
 from sloshtray.sim.sweep.grid import parse_number_list, sweep_points
 from sloshtray.sim.sweep.point import SweepOptions, open_sweep_store, sweep_columns
 from sloshtray.sim.sweep.runner import run_sweep
@@ -180,6 +184,15 @@ def test_sim_sweep_records_the_episode_metrics(model, tmp_path):
         np.testing.assert_allclose(
             float(row["sim_peak_elevation_mm"]), float(row["peak_elevation_mm"]), rtol=0.1
         )
+    # A point of the sweep (on a worker that reuses its glass, arm and IK start across points)
+    # equals the same episode run alone, afresh, through the public API: to the last digit.
+    clear_setups()
+    forget_start_configurations()
+    plan = st.plan(model, duration=2.0, tray_mass=1.0, direction=load_robot().task_direction[:2])
+    alone = st.run_episode(model, plan, options=EpisodeOptions(pose_rate=0.0)).record
+    row = by_key(rows)[("1.0", "2.0", "tray")]
+    for column in ("residual_elevation_mm", "peak_elevation_mm", "max_tracking_error_mm"):
+        assert float(row[f"sim_{column}"]) == alone[column], column
 
 
 def test_the_result_reads_the_file_back_and_draws_titled_heat_maps(model, tmp_path):

@@ -453,19 +453,23 @@ def joint_trajectory_from_samples(
 
 
 def tool_poses(ik_model: mujoco.MjModel, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Tool-site positions (T, 3) [m] and rotations (T, 3, 3) at joint rows q (T, nq): all rows at once
-    for an arm of hinges (:mod:`chain_kinematics`), else one ``mj_kinematics`` per distinct row."""
+    """Tool-site positions (T, 3) [m] and rotations (T, 3, 3) at joint rows q (T, nq).
+
+    Each run of equal rows (the holds of a trajectory) is posed once: its distinct rows all at once
+    for an arm of hinges (:mod:`chain_kinematics`), else one ``mj_kinematics`` per distinct row.
+    """
     site = ik_model.site(TOOL_SITE).id
-    poses = site_poses(ik_model, site, q)
-    if poses is not None:
-        return poses
-    data = mujoco.MjData(ik_model)
     changed = np.ones(q.shape[0], dtype=bool)
     changed[1:] = np.any(q[1:] != q[:-1], axis=1)
-    poses = np.empty((q.shape[0], 12))
-    for k in np.flatnonzero(changed):
-        data.qpos[:] = q[k]
-        mujoco.mj_kinematics(ik_model, data)
-        poses[k, :3], poses[k, 3:] = data.site_xpos[site], data.site_xmat[site]
-    poses = poses[np.maximum.accumulate(np.where(changed, np.arange(q.shape[0]), 0))]
-    return poses[:, :3], poses[:, 3:].reshape(-1, 3, 3)
+    distinct = q[changed]
+    poses = site_poses(ik_model, site, distinct)
+    if poses is None:
+        data = mujoco.MjData(ik_model)
+        positions, rotations = np.empty((distinct.shape[0], 3)), np.empty((distinct.shape[0], 9))
+        for k, row in enumerate(distinct):
+            data.qpos[:] = row
+            mujoco.mj_kinematics(ik_model, data)
+            positions[k], rotations[k] = data.site_xpos[site], data.site_xmat[site]
+        poses = positions, rotations.reshape(-1, 3, 3)
+    rows = np.cumsum(changed) - 1  # each row's distinct row
+    return poses[0][rows], poses[1][rows]

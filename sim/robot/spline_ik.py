@@ -24,6 +24,7 @@ move: 8e-5 m at 16 samples, not converging with finer knots; with the posture 2.
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
 
 import mink
@@ -32,6 +33,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.interpolate import make_interp_spline
 
+from sloshtray.rotations import wxyz_from_matrix
 from sloshtray.sim.robot.ik_tracker import (
     TOOL_SITE,
     JointTrajectory,
@@ -41,12 +43,16 @@ from sloshtray.sim.robot.ik_tracker import (
     tool_tasks,
     track_tool_trajectory,
 )
-from sloshtray.sim.robot.ik_tracker import se3 as pose_se3
 
 # Gauss-Newton iterations (mink, pseudo-time step 1) per knot before it counts as not converged.
 _KNOT_MAX_ITERATIONS = 20
 SPLINE_DEGREE = 5  # quintic: rest (zero speed and acceleration) at both ends of the motion
 _KNOT_TOLERANCE = 1e-9  # [m, rad] convergence of a knot (the full-rate tracker reaches ~2e-10)
+_KNOT_DAMPING = 1e-12  # mink's default Levenberg-Marquardt damping of build_ik / solve_ik
+_START_SOLUTIONS_PER_MODEL = 16  # start configurations kept per IK model (the oldest goes first)
+_START_SOLUTIONS: weakref.WeakKeyDictionary[mujoco.MjModel, dict[tuple[bytes, ...], np.ndarray]] = (
+    weakref.WeakKeyDictionary()
+)
 
 
 @dataclass(frozen=True)
@@ -71,7 +77,7 @@ def track_with_spline(
     :func:`track_tool_trajectory`, with the pose errors within ``bound`` at every sample."""
     bound = bound or SplineBound()
     target_positions, target_rotations = check_tool_targets(positions, rotations, dt)
-    q_first = solve_start_configuration(ik_model, target_positions[0], target_rotations[0], q_start)
+    q_first = _start_configuration(ik_model, target_positions[0], target_rotations[0], q_start)
     first, last = _moving_interval(target_positions, target_rotations)
     if first == last:  # the targets stand still
         q = np.tile(q_first, (target_positions.shape[0], 1))
@@ -93,6 +99,28 @@ def track_with_spline(
             return trajectory
         stride = stride * 2 // 3
     return track_tool_trajectory(ik_model, target_positions, target_rotations, dt, q_start)
+
+
+def _start_configuration(
+    ik_model: mujoco.MjModel, position: np.ndarray, rotation: np.ndarray, q_seed: npt.ArrayLike
+) -> np.ndarray:
+    """:func:`solve_start_configuration` of the pose from the seed, kept per IK model: the episodes
+    of a sweep or of ``plan --fastest`` start at one pose (the task line's start) from one seed, and
+    the static solve (a few QP iterations) is a deterministic function of them, so a stored solution
+    is the one a fresh solve gives. A refused pose is not stored (it raises again)."""
+    seed = np.asarray(q_seed, dtype=float)
+    key = (position.tobytes(), rotation.tobytes(), seed.tobytes())
+    solved = _START_SOLUTIONS.setdefault(ik_model, {})
+    if key not in solved:
+        if len(solved) >= _START_SOLUTIONS_PER_MODEL:
+            solved.pop(next(iter(solved)))
+        solved[key] = solve_start_configuration(ik_model, position, rotation, seed)
+    return solved[key].copy()
+
+
+def forget_start_configurations() -> None:
+    """Forget every stored start configuration (tests and benchmarks solve them afresh this way)."""
+    _START_SOLUTIONS.clear()
 
 
 def _moving_interval(positions: np.ndarray, rotations: np.ndarray) -> tuple[int, int]:
@@ -119,17 +147,23 @@ def _solve_knots(
     task, *posture = tool_tasks(ik_model, positions[0], rotations[0], q_first)
     site = ik_model.site(TOOL_SITE).id
     data = configuration.data
+    targets = np.hstack([wxyz_from_matrix(rotations), positions])  # mink's SE3 layout, all knots
+    flat_rotations = rotations.reshape(-1, 9)
+    # ||R_a − R_b||_F = 2√2 sin(θ/2) ≈ √2 θ for the angle θ between the orientations.
+    position_bound, rotation_bound = _KNOT_TOLERANCE**2, 2.0 * _KNOT_TOLERANCE**2  # squared
     for k in range(1, positions.shape[0]):
         guess = q[k - 1] if k < 3 else 3.0 * (q[k - 1] - q[k - 2]) + q[k - 3]
         configuration.update(guess)
-        task.set_target(pose_se3(positions[k], rotations[k]))
+        task.set_target(mink.SE3(wxyz_xyz=targets[k]))
         if posture:
             _settle_self_motion(configuration, [task, *posture])
         for _ in range(_KNOT_MAX_ITERATIONS):
-            # ||R_a − R_b||_F = 2√2 sin(θ/2) ≈ √2 θ for the angle θ between the orientations.
-            position_error = np.linalg.norm(data.site_xpos[site] - positions[k])
-            rotation_error = np.linalg.norm(data.site_xmat[site] - rotations[k].ravel())
-            if position_error < _KNOT_TOLERANCE and rotation_error < np.sqrt(2) * _KNOT_TOLERANCE:
+            position_error = data.site_xpos[site] - positions[k]
+            rotation_error = data.site_xmat[site] - flat_rotations[k]
+            if (
+                position_error @ position_error < position_bound
+                and rotation_error @ rotation_error < rotation_bound
+            ):
                 break
             configuration.integrate_inplace(_knot_step(configuration, [task]), 1.0)
         else:
@@ -150,11 +184,18 @@ def _settle_self_motion(configuration: mink.Configuration, tasks: list[mink.Task
 
 
 def _knot_step(configuration: mink.Configuration, tasks: list[mink.Task]) -> np.ndarray:
-    """One Gauss-Newton step of mink's IK problem (``build_ik``: its tasks' errors, Jacobians and
-    damping) at pseudo-time step 1. Without limits the QP is unconstrained, so its solution is
-    -H⁻¹c: the same step as ``solve_ik`` with a QP solver, at a third of the cost."""
-    problem = mink.build_ik(configuration, tasks, 1.0, limits=[])
-    return np.linalg.solve(problem.P, -problem.q)
+    """One Gauss-Newton step of mink's IK problem at pseudo-time step 1: the sum of its tasks'
+    objectives (H, c) (``compute_qp_objective``: errors, Jacobians, costs and Levenberg-Marquardt
+    damping, summed as ``build_ik`` sums them, with its global damping). Without limits the QP is
+    unconstrained, so its solution is -H⁻¹c: the same step as ``solve_ik`` with a QP solver at a
+    third of the cost, and without assembling ``build_ik``'s (empty) constraints."""
+    hessian, gradient = tasks[0].compute_qp_objective(configuration)
+    for task in tasks[1:]:
+        more = task.compute_qp_objective(configuration)
+        hessian, gradient = hessian + more.H, gradient + more.c
+    # mink's global damping on the diagonal: a redundant arm's JᵀJ alone is singular.
+    damped = hessian + _KNOT_DAMPING * np.eye(hessian.shape[0])
+    return np.linalg.solve(damped, -gradient)
 
 
 def _spline_trajectory(
