@@ -6,9 +6,11 @@ from scipy.sparse.linalg import spsolve
 
 from sloshtray.errors import InputError
 from sloshtray.identification import analytic
+from sloshtray.identification.fe import model as fe_model
 from sloshtray.identification.fe.harmonic_response import harmonic_response
 from sloshtray.identification.fe.model import build_fe_model
 from sloshtray.identification.fe.sloshing_modes import model_modes
+from sloshtray.identification.fe.sparse_modes import SparseModalBasis
 from sloshtray.identification.geometry.container import load_container
 
 R, H = 0.040, 0.050
@@ -46,6 +48,20 @@ def test_condensed_response_equals_a_direct_sparse_solve(kind, mesh_size):
             assert getattr(result, name)[k] == pytest.approx(value, rel=1e-10), name
         eta = E @ sway / (fe.density * fe.g)
         assert np.allclose(result.eta_sway[k], eta, rtol=1e-10, atol=1e-12 * np.abs(eta).max())
+
+
+def test_sparse_route_equals_the_condensation(monkeypatch):
+    """The large-surface route (sparse modes plus their remainder series), forced on a small 3-D mesh:
+    the same transfer functions and elevations as the exact condensation, to round-off."""
+    omega = 2 * np.pi * np.linspace(0.1, 5.0, 25)  # up to past the second m = 1 mode
+    complete = harmonic_response(build_fe_model(load_container("cylinder"), "3d", 0.012), omega, -H)
+    monkeypatch.setattr(fe_model, "DENSE_SURFACE_LIMIT", 0)
+    fe = build_fe_model(load_container("cylinder"), "3d", 0.012)
+    sparse = harmonic_response(fe, omega, -H)
+    assert isinstance(fe.modal_basis(0), SparseModalBasis)
+    for name in ("H_xx", "H_xphi", "H_phix", "H_phiphi", "eta_sway", "eta_pitch"):
+        a, b = getattr(sparse, name), getattr(complete, name)
+        assert np.max(np.abs(a - b)) < 1e-10 * np.max(np.abs(b)), name
 
 
 def test_low_frequency_limits_and_reciprocity(cylinder_fe):

@@ -13,6 +13,7 @@ from sloshtray.control.planner import plan_maneuver
 from sloshtray.control.validation.fe_check import nrmse
 from sloshtray.errors import InputError
 from sloshtray.identification.analytic import cylinder_model
+from sloshtray.identification.fe import model as fe_model
 from sloshtray.identification.fe.harmonic_response import harmonic_response
 from sloshtray.identification.fe.hht_integrator import (
     HHTIntegrator,
@@ -21,6 +22,7 @@ from sloshtray.identification.fe.hht_integrator import (
     time_step,
 )
 from sloshtray.identification.fe.model import build_fe_model
+from sloshtray.identification.fe.sparse_modes import SparseModalBasis
 from sloshtray.identification.fe.transient import (
     highest_mode_of_interest,
     simulate_fe_transient,
@@ -272,3 +274,26 @@ def test_condensed_and_direct_routes_are_the_same_scheme(cylinder_fe):
     for name in ("force_x", "torque_y", "elevation", "snapshots"):
         condensed, direct = (getattr(run, name) for run in runs)
         assert np.max(np.abs(condensed - direct)) < 1e-9 * np.max(np.abs(direct)), name
+
+
+def test_sparse_modes_route_matches_the_complete_condensation(monkeypatch):
+    """The large-surface route (sparse modes up to √2 x the third excitable, the others quasi-static),
+    forced on a small 3-D mesh, against HHT-α on every surface mode: the same step, outputs within
+    the truncation (measured 1.7e-6 force and torque, 3.1e-3 wall elevation: the 63 modes of 118
+    leave the rest quasi-static, which they are not in the first steps from rest)."""
+    trajectory = plan_maneuver(cylinder_model(0.04, 0.05, 3), method="tray").trajectory
+    motion = (trajectory.t, trajectory.xdd_P, trajectory.phi, trajectory.phidd, PIVOT)
+    complete = simulate_fe_transient(
+        build_fe_model(load_container("cylinder"), "3d", 0.012), *motion, steps_per_period=64
+    )
+    monkeypatch.setattr(fe_model, "DENSE_SURFACE_LIMIT", 0)
+    monkeypatch.setattr(fe_model, "SPARSE_SHARE", 1.0)
+    model = build_fe_model(load_container("cylinder"), "3d", 0.012)
+    sparse = simulate_fe_transient(model, *motion, steps_per_period=64)
+    basis = model.modal_basis(0)
+    assert isinstance(basis, SparseModalBasis)
+    assert basis.eigenvalues.size < model.surface_dofs.size
+    assert sparse.time_step == complete.time_step
+    for name, tolerance in (("force_x", 1e-5), ("torque_y", 1e-5), ("elevation", 5e-3)):
+        a, b = getattr(sparse, name), getattr(complete, name)
+        assert np.max(np.abs(a - b)) < tolerance * np.max(np.abs(b)), name

@@ -5,7 +5,7 @@ import pytest
 from skfem import MeshTet
 from test_meshing import facet_nodes
 
-from sloshtray.errors import InputError
+from sloshtray.errors import InputError, SloshtrayError
 from sloshtray.identification import analytic
 from sloshtray.identification.fe.harmonic_response import harmonic_response
 from sloshtray.identification.fe.model import FEModel, build_fe_model
@@ -114,8 +114,9 @@ def test_coarse_curved_elements_are_integrated():
 
 
 def test_sparse_lanczos_modes_match_the_dense_condensation():
-    # The route of large free surfaces (shift-invert Lanczos), forced on a small mesh: the same modes,
-    # modal loads and static response as the exact condensation; the mode-acceleration sum truncated.
+    # The route of large free surfaces (shift-invert Lanczos on the surface), forced on a small mesh:
+    # the same modes and modal loads as the exact condensation, and (with the remainder series) the
+    # same transfer to round-off from μ = 0 up to its reach, between and near the modes.
     fe = build_fe_model(load_container("cylinder"), "3d", mesh_size=0.012)
     dense = fe.condensation
     sparse = SparseModalBasis.of(fe.K, fe.M_s, fe.surface_dofs, 12)
@@ -124,7 +125,10 @@ def test_sparse_lanczos_modes_match_the_dense_condensation():
     walls = np.column_stack([fe.force_x, fe.torque_y(-0.05)])
     loads = [basis.modal_loads(walls)[1:13] for basis in (sparse, dense)]
     assert np.allclose(np.abs(loads[0]), np.abs(loads[1]), rtol=1e-8, atol=1e-12)
-    mu = np.array([0.0, 0.5 * dense.eigenvalues[1]])  # 12 modes: 3e-4 off below the first
+    lam = dense.eigenvalues
+    mu = np.array([0.0, 0.5 * lam[1], 0.5 * (lam[1] + lam[2]), 0.999 * lam[3], sparse.reach])
+    assert sparse.reach > lam[4]
     a, b = sparse.transfer(walls, walls, mu), dense.transfer(walls, walls, mu)
-    assert np.allclose(a[0], b[0], rtol=1e-10, atol=0)
-    assert np.allclose(a, b, rtol=1e-3, atol=0)
+    assert np.allclose(a, b, rtol=1e-10, atol=0)
+    with pytest.raises(SloshtrayError, match="reach"):
+        sparse.transfer(walls, walls, [1.01 * sparse.reach])

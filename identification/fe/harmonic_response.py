@@ -52,8 +52,9 @@ def harmonic_response(
     """Sway and pitch responses at angular frequencies ω [rad/s], pitch about the axis point L_P [m].
 
     ``points`` (P, 2) are free-surface (x, y) [m]; default: the wall on the motion axis, (±x, 0).
-    Exact (the condensed static part plus the complete surface modal sum), so the cost of many
-    frequencies is little more than one solve.
+    Exact (the condensed static part plus the complete surface modal sum, or on a large free surface
+    the sparse lowest modes plus their exact remainder series), so the cost of many frequencies is
+    little more than one solve.
     """
     omega = np.atleast_1d(np.asarray(omega, dtype=float))
     if omega.ndim != 1 or not np.all(np.isfinite(omega)) or np.any(omega < 0):
@@ -66,7 +67,9 @@ def harmonic_response(
     elevation = fe_model.elevation_operator(points).toarray().T / (rho * g)
     functionals = np.column_stack([force, torque, elevation])
     loads = np.column_stack([force, torque])
-    response = fe_model.condensation.transfer(functionals, loads, omega**2 / g)
+    mu = omega**2 / g
+    basis = fe_model.modal_basis(0, reach=float(mu.max(initial=0.0)))
+    response = basis.transfer(functionals, loads, mu)
     response *= (rho * omega**2)[:, None, None]
     return HarmonicResponse(
         omega=omega,

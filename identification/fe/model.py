@@ -29,7 +29,7 @@ from sloshtray.defaults import MODEL_KINDS
 from sloshtray.errors import InputError
 from sloshtray.identification.fe.axisymmetric import MeridianForms, check_azimuthal_order
 from sloshtray.identification.fe.condensation import SurfaceCondensation
-from sloshtray.identification.fe.sparse_modes import SparseModalBasis
+from sloshtray.identification.fe.sparse_modes import SERIES_REACH, SparseModalBasis
 from sloshtray.identification.fe.volume import VolumeDiscretisation
 from sloshtray.identification.geometry.container import Container
 from sloshtray.identification.geometry.meshing import meridian_mesh, volume_mesh
@@ -37,6 +37,8 @@ from sloshtray.identification.pendulum_model import DEFAULT_DENSITY, DEFAULT_GRA
 
 DENSE_SURFACE_LIMIT = 2500
 """Surface DOFs up to which the lowest modes come from the dense condensation (cubic in them)."""
+SPARSE_SHARE = 0.25
+"""Largest share of the surface DOFs that the sparse route computes as modes (beyond: the condensation)."""
 
 
 class Discretisation(Protocol):
@@ -68,6 +70,9 @@ class FEModel:
     container: Any = field(default=None, repr=False)
     azimuthal_order: int | None = None  # axisymmetric only
     half: bool = False  # 3-D only
+    _sparse_cache: list[SparseModalBasis] = field(  # the largest sparse basis computed, if any
+        default_factory=list, init=False, repr=False, compare=False
+    )
 
     @property
     def K(self) -> csr_matrix:
@@ -149,13 +154,34 @@ class FEModel:
         """The exact free-surface condensation (modes and static parts), computed once."""
         return SurfaceCondensation.of(self.K, self.M_s, self.surface_dofs)
 
-    def modal_basis(self, count: int) -> SurfaceCondensation | SparseModalBasis:
-        """At least the ``count`` lowest modes: the condensation when it exists, is small or most of its
-        modes are asked for, else those modes alone by sparse shift-invert Lanczos."""
+    def modal_basis(self, count: int, reach: float = 0.0) -> SurfaceCondensation | SparseModalBasis:
+        """At least the ``count`` lowest modes, and a transfer exact for μ = ω²/g up to ``reach``
+        [1/m]: the condensation when it exists, is small or most of its modes are asked for, else
+        the lowest modes by sparse shift-invert Lanczos (as many as that reach needs, Weyl's count
+        for a first guess; the largest basis is kept for later calls)."""
         surface = self.surface_dofs.size
-        if "condensation" in self.__dict__ or surface <= DENSE_SURFACE_LIMIT or 4 * count > surface:
+        if "condensation" in self.__dict__ or surface <= DENSE_SURFACE_LIMIT:
             return self.condensation
-        return SparseModalBasis.of(self.K, self.M_s, self.surface_dofs, count)
+        count = max(count, _weyl_count(float(self.M_s.sum()), reach / SERIES_REACH, self.half))
+        basis = self._sparse_cache[0] if self._sparse_cache else None
+        while basis is None or basis.eigenvalues.size <= count or basis.reach < reach:
+            if basis is not None and basis.eigenvalues.size > count:  # too few for the reach
+                count *= 2
+            if count > SPARSE_SHARE * surface:
+                return self.condensation
+            if basis is None:
+                basis = SparseModalBasis.of(self.K, self.M_s, self.surface_dofs, count)
+            else:
+                basis = basis.with_count(self.K, count)
+            self._sparse_cache[:] = [basis]
+        return basis
+
+
+def _weyl_count(area: float, eigenvalue: float, half: bool) -> int:
+    """Sloshing modes below λ [1/m] on a free surface of ``area`` [m²] (a deep liquid's Weyl law,
+    λ ~ the wave number: N ≈ area λ² / 4π, half of them symmetric), with a margin of 20 % + 10."""
+    whole = area * eigenvalue**2 / (4 * np.pi)
+    return int(1.2 * (whole / 2 if half else whole)) + 10
 
 
 def check_model_kind(model: str) -> str:

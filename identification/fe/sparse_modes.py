@@ -1,16 +1,19 @@
-"""The lowest sloshing modes of a large FE model by sparse shift-invert Lanczos, with the exact static part.
+"""The lowest sloshing modes of a large FE model by sparse shift-invert Lanczos, with the exact remainder.
 
 For a model whose free surface has thousands of DOFs, the dense condensation (``condensation``) costs
 (surface DOFs)³; the few lowest modes of K p = λ M_s p (λ = ω²/g, eq. 12 of DESIGN.md) cost one sparse
-factorisation of K − σ M_s and a few hundred solves with it (ARPACK's shift-invert mode; M_s is only
+factorisation of A = K − σ M_s and a few hundred solves with it (ARPACK's shift-invert mode; M_s is only
 semi-definite, which that mode allows). The modes p_n are M_s-orthonormal, so φ_n·f̃ of the
-condensation is p_n·f here. The transfer is the static response plus the modal sum in
-mode-acceleration form,
+condensation is p_n·f here. The same factorisation gives the transfer exactly (to round-off): with
+(K − μ M_s)⁻¹ = Σ_n p_n p_nᵀ / (λ_n − μ) + R (R independent of μ, R M_s = 0) and P the M_s-projector
+that removes the computed modes,
 
-    cᵀ (K − μ M_s)⁻¹ f = cᵀ G f + Σ_n (p_n·c)(p_n·f) μ / (λ_n (λ_n − μ)),
+    cᵀ (K − μ M_s)⁻¹ f = Σ_computed (p_n·c)(p_n·f) / (λ_n − μ) + Σ_j (μ − σ)^j cᵀ y_j,
+    y_0 = P A⁻¹ f,   y_j = P A⁻¹ M_s y_(j−1),
 
-exact at μ = 0 and truncated above the computed modes (the terms fall off as μ/λ_n²). G is K's inverse
-on loads without a mean (K p = f with p's M_s-mean removed): K is singular (the constant pressure) in 3-D.
+a series in (μ − σ)/(λ_(c+1) − σ) over the modes above the computed ones (c of them), one solve a
+term for all frequencies at once. It converges for μ below the next mode; ``transfer`` asks for μ up to
+``SERIES_REACH`` of the highest computed eigenvalue (the series then gains a factor 2 a term or more).
 """
 
 from __future__ import annotations
@@ -22,23 +25,32 @@ import numpy.typing as npt
 from scipy.sparse import csr_matrix
 from scipy.sparse.linalg import LinearOperator, SuperLU, eigsh
 
+from sloshtray.errors import SloshtrayError
 from sloshtray.identification.fe.condensation import ZERO_EIGENVALUE, symmetric_lu
 
 _SHIFT = 1e-2
 """σ = −_SHIFT / L with L the free surface's size √(∫ dΓ): below the lowest sloshing mode (λ_1 L ~ 1-3),
 so K − σ M_s is positive definite; small, so the lowest modes are the best separated."""
+SERIES_REACH = 0.5
+"""Largest μ of ``transfer`` over the highest computed eigenvalue."""
+_SERIES_TOLERANCE = 1e-15
+"""The series stops when its next term's vector, (μ − σ)^j y_j at the largest μ, is this fraction of
+y_0 (per load; y_0 holds the quasi-static interior response, the outputs are functionals of these)."""
+_SERIES_TERMS = 200
+_RESIDUAL_TOLERANCE = 1e-8
+"""Largest relative residual |K p − λ M_s p| / (|K p| + (|λ| + |σ|) |M_s p|) of a returned mode."""
 
 
 @dataclass(frozen=True)
 class SparseModalBasis:
-    """The ``count`` lowest modes and the static solver of one FE model (interface of the condensation)."""
+    """The lowest modes and the shifted factorisation of one FE model (interface of the condensation)."""
 
     surface: np.ndarray
     eigenvalues: np.ndarray  # λ_n = ω_n²/g [1/m], ascending, the zero mode included
     vectors: np.ndarray  # (DOFs, modes), M_s-orthonormal
-    static_lu: SuperLU  # K with the pinned DOF removed
-    pinned: int
-    constant_mean: np.ndarray  # M_s 1 / (1ᵀ M_s 1): p's M_s-mean is constant_mean·p
+    M_s: csr_matrix
+    shifted_lu: SuperLU  # K − σ M_s
+    shift: float  # σ [1/m]
 
     @classmethod
     def of(
@@ -47,28 +59,57 @@ class SparseModalBasis:
         """The zero mode and the ``count`` lowest sloshing modes of K p = λ M_s p (``surface``: where
         M_s has entries)."""
         K, M_s = csr_matrix(K), csr_matrix(M_s)
-        n = K.shape[0]
-        weights = np.asarray(M_s.sum(axis=1)).ravel()
-        sigma = -_SHIFT / np.sqrt(weights.sum())
+        sigma = -_SHIFT / np.sqrt(M_s.sum())
         shifted = symmetric_lu(K - sigma * M_s, "MMD_AT_PLUS_A")
-        inverse = LinearOperator((n, n), matvec=shifted.solve, dtype=float)
-        start = np.cos(np.arange(n) * 0.7)  # deterministic ARPACK start vector
-        eigenvalues, vectors = eigsh(
-            K, k=min(count + 1, n - 2), M=M_s, sigma=sigma, OPinv=inverse, v0=start
+        return cls._solve(K, M_s, np.asarray(surface), shifted, sigma, count)
+
+    @classmethod
+    def _solve(
+        cls,
+        K: csr_matrix,
+        M_s: csr_matrix,
+        surface: np.ndarray,
+        shifted: SuperLU,
+        sigma: float,
+        count: int,
+    ) -> SparseModalBasis:
+        n, m = K.shape[0], surface.size
+        M_SS = M_s[surface][:, surface].tocsr()
+
+        def extension(values: np.ndarray) -> np.ndarray:
+            """A⁻¹ applied to surface loads (m, k) -> (n, k)."""
+            loads = np.zeros((n, values.shape[1]))
+            loads[surface] = values
+            return shifted.solve(loads)
+
+        inverse = LinearOperator((m, m), matvec=lambda v: extension(v.reshape(m, 1))[surface, 0])
+        start = np.cos(np.arange(m) * 0.7)  # deterministic ARPACK start vector
+        eigenvalues, shapes = eigsh(
+            LinearOperator((m, m), matvec=M_SS.dot),  # not called: mode 3 uses OPinv and M only
+            k=min(count + 1, m - 2),
+            M=M_SS,
+            sigma=sigma,
+            OPinv=inverse,
+            v0=start,
         )
         order = np.argsort(eigenvalues)
-        vectors = vectors[:, order]
+        eigenvalues = eigenvalues[order]
+        vectors = extension(M_SS @ shapes[:, order]) * (eigenvalues - sigma)
         vectors /= np.sqrt(np.einsum("ik,ik->k", vectors, M_s @ vectors))
-        pinned = n - 1
-        keep = np.arange(n - 1)
-        static_lu = symmetric_lu(K[keep][:, keep], "MMD_AT_PLUS_A")
-        return cls(
-            np.asarray(surface),
-            eigenvalues[order],
-            vectors,
-            static_lu,
-            pinned,
-            weights / weights.sum(),
+        residual = np.linalg.norm(K @ vectors - (M_s @ vectors) * eigenvalues, axis=0)
+        scale = np.linalg.norm(K @ vectors, axis=0) + (
+            np.abs(eigenvalues) - sigma
+        ) * np.linalg.norm(M_s @ vectors, axis=0)
+        if np.any(residual > _RESIDUAL_TOLERANCE * scale):
+            raise SloshtrayError(
+                f"the sparse eigen solve did not converge: relative residual {np.max(residual / scale):.1e}"
+            )
+        return cls(surface, eigenvalues, vectors, M_s, shifted, float(sigma))
+
+    def with_count(self, K: csr_matrix, count: int) -> SparseModalBasis:
+        """The same model's ``count`` lowest modes, from the same factorisation."""
+        return self._solve(
+            csr_matrix(K), self.M_s, self.surface, self.shifted_lu, self.shift, count
         )
 
     @property
@@ -86,32 +127,51 @@ class SparseModalBasis:
         """Number of DOFs of the model."""
         return self.vectors.shape[0]
 
+    @property
+    def reach(self) -> float:
+        """Largest μ [1/m] that ``transfer`` accepts: SERIES_REACH x the highest computed eigenvalue."""
+        return SERIES_REACH * float(self.eigenvalues[-1])
+
     def modal_loads(self, vectors: npt.ArrayLike) -> np.ndarray:
         """p_nᵀ f for the columns of ``vectors`` (DOFs, k) -> (modes, k)."""
         return self.vectors.T @ np.asarray(vectors, dtype=float).reshape(self.size, -1)
 
-    def static(self, loads: np.ndarray) -> np.ndarray:
-        """G f for mean-free loads (DOFs, k): K p = f with the pinned DOF at 0, then p's mean removed."""
-        solution = np.zeros_like(loads)
-        keep = np.arange(self.size) != self.pinned
-        solution[keep] = self.static_lu.solve(np.ascontiguousarray(loads[keep]))
-        return solution - self.constant_mean @ solution
+    def _remainder_solve(self, vectors: np.ndarray) -> np.ndarray:
+        """P A⁻¹ v: the shifted solve with the computed modes removed."""
+        solution = self.shifted_lu.solve(np.ascontiguousarray(vectors))
+        return solution - self.vectors @ (self.vectors.T @ (self.M_s @ solution))
 
     def transfer(
         self, functionals: npt.ArrayLike, loads: npt.ArrayLike, mu: npt.ArrayLike
     ) -> np.ndarray:
         """cᵀ (K − μ M_s)⁻¹ f for functionals (DOFs, l), loads (DOFs, k), μ (F,) -> (F, l, k).
 
-        The loads must have no mean (sway and pitch loads have none); exact at μ = 0, truncated above
-        the computed modes otherwise.
+        The loads must have no mean (sway and pitch loads have none), and μ must lie within ``reach``.
         """
         C = np.asarray(functionals, dtype=float).reshape(self.size, -1)
         F = np.asarray(loads, dtype=float).reshape(self.size, -1)
         mu = np.atleast_1d(np.asarray(mu, dtype=float))
-        static = C.T @ self.static(F)
+        if mu.size and float(mu.max()) > self.reach:
+            raise SloshtrayError(
+                f"μ = {mu.max():.6g} 1/m lies beyond the computed modes' reach {self.reach:.6g} 1/m"
+            )
         nonzero = ~self.zero_modes
         lam = self.eigenvalues[nonzero]
+        with np.errstate(divide="ignore"):
+            weights = 1.0 / (lam[None, :] - mu[:, None])
         U = self.vectors[:, nonzero].T @ F
         V = self.vectors[:, nonzero].T @ C
-        weights = mu[:, None] / (lam[None, :] * (lam[None, :] - mu[:, None]))
-        return static[None] + np.einsum("nl,fn,nk->flk", V, weights, U)
+        response = np.einsum("nl,fn,nk->flk", V, weights, U)
+        remainder = self._remainder_solve(F)
+        size = np.linalg.norm(remainder, axis=0)
+        power = np.ones((mu.size, 1, 1))
+        for _ in range(_SERIES_TERMS):
+            response = response + power * (C.T @ remainder)[None]
+            remainder = self._remainder_solve(self.M_s @ remainder)
+            power = power * (mu - self.shift)[:, None, None]
+            bound = float(np.abs(power).max(initial=0.0)) * np.linalg.norm(remainder, axis=0)
+            if np.all(bound <= _SERIES_TOLERANCE * size):
+                return response
+        raise SloshtrayError(
+            f"the modal remainder series did not converge in {_SERIES_TERMS} terms"
+        )

@@ -12,9 +12,10 @@ is therefore exactly HHT-α on the free-surface condensation (:mod:`hht_integrat
 damping acts on the sloshing modes only, and damps just the ones the step does not resolve. Two
 routes compute that same scheme: "condensed" (default) integrates the decoupled surface modes of
 ``model.condensation`` and adds the interior's quasi-static share to each output, a few microseconds
-a step; "direct" steps the sparse DAE itself (one sparse solve a step), for meshes too large for the
-dense condensation. The step gives ``steps_per_period`` steps to the highest mode of interest: by
-default the third sloshing mode that sway or pitch excites (the paper's model keeps three, Sect. 5.3).
+a step (on a large free surface: the sparse lowest modes, the higher ones quasi-static); "direct"
+steps the sparse DAE itself (one sparse solve a step). The step gives ``steps_per_period`` steps to
+the highest mode of interest: by default the third sloshing mode that sway or pitch excites (the
+paper's model keeps three, Sect. 5.3).
 
 Outputs per step: the liquid's force F_x and torque M_y about P (eq. 5; dynamic pressure only, so no
 static torque), and the relative surface elevation Δη = p/(ρg) + x φ (Sect. 5.4) at chosen points
@@ -35,10 +36,15 @@ from sloshtray.errors import InputError
 from sloshtray.identification.fe.hht_integrator import HHTIntegrator, time_step
 from sloshtray.identification.fe.model import FEModel
 from sloshtray.identification.fe.sloshing_modes import model_modes
+from sloshtray.identification.fe.sparse_modes import SERIES_REACH
 
 DEFAULT_MODES_OF_INTEREST = 3
 RELEVANT_PARTICIPATION = 1e-4  # relative to the largest participation factor
 _SNAPSHOT_ANGLES = 48  # azimuthal resolution of axisymmetric snapshots
+_MODE_SEARCH = 40  # modes searched first for the relevant ones (doubled until enough are found)
+SPARSE_REACH = 2.0
+"""On a large free surface the condensed route integrates the sparse modes up to √SPARSE_REACH x the
+highest mode of interest; the higher ones (and the interior) respond quasi-statically."""
 
 
 @dataclass(frozen=True)
@@ -64,9 +70,14 @@ def highest_mode_of_interest(model: FEModel, modes: int = DEFAULT_MODES_OF_INTER
     Relevant: a sway or pitch participation above ``RELEVANT_PARTICIPATION`` of the largest one, so
     that the modes of other symmetries which an unstructured 3-D mesh couples in weakly do not count.
     """
-    found = model_modes(model, model.n_dofs)
-    largest = max((mode.participation for mode in found), default=0.0)
-    relevant = [m.omega for m in found if m.participation > RELEVANT_PARTICIPATION * largest]
+    count = _MODE_SEARCH
+    while True:
+        found = model_modes(model, count)
+        largest = max((mode.participation for mode in found), default=0.0)
+        relevant = [m.omega for m in found if m.participation > RELEVANT_PARTICIPATION * largest]
+        if len(relevant) >= modes or len(found) < count:
+            break
+        count *= 2
     if not relevant:
         raise InputError("The FE model has no sloshing mode that sway or pitch excites.")
     return float(relevant[min(modes, len(relevant)) - 1])
@@ -122,6 +133,7 @@ def _condensed_run(
     alpha: float,
     progress: bool,
     which: np.ndarray,
+    omega_max: float,
 ) -> tuple[np.ndarray, np.ndarray]:
     """HHT-α on the condensed modes: outputs (T, l) and the surface pressures p_S at steps ``which``.
 
@@ -129,21 +141,23 @@ def _condensed_run(
     q̈_n/g + λ_n q_n = φ_n·f̃(t); a functional c then reads cᵀp = Σ (φ_n·c̃) q_n + s_c·u(t), its
     quasi-static part s_c coming from the interior (the identity of ``fe_condensation``). The surface
     pressures are p_S = Σ φ_n q_n. The constant-pressure (zero) mode of a 3-D model carries no sway
-    or pitch load and is left out.
+    or pitch load and is left out. On a large free surface (``FEModel.modal_basis``) the modes are the
+    sparse ones up to √SPARSE_REACH ω_max and s_c also holds the quasi-static share of the others
+    (exact at rest; p_S leaves that share out).
     """
-    condensation = model.condensation
-    keep = ~condensation.zero_modes
-    lam = condensation.eigenvalues[keep]
-    modal_loads = condensation.modal_loads(loads)[keep]  # (k, 2)
-    modal_outputs = condensation.modal_loads(functionals.T.toarray())[keep]  # (k, l)
-    static = condensation.transfer(functionals.T.toarray(), loads, [0.0])[0]  # (l, 2)
+    reach = SERIES_REACH * SPARSE_REACH * omega_max**2 / model.g
+    basis = model.modal_basis(0, reach=reach)
+    keep = ~basis.zero_modes
+    lam = basis.eigenvalues[keep]
+    modal_loads = basis.modal_loads(loads)[keep]  # (k, 2)
+    modal_outputs = basis.modal_loads(functionals.T.toarray())[keep]  # (k, l)
+    static = basis.transfer(functionals.T.toarray(), loads, [0.0])[0]  # (l, 2)
     static -= modal_outputs.T @ (modal_loads / lam[:, None])
-    count = lam.size
     integrator = HHTIntegrator(
-        sp.identity(count) / model.g, sp.diags_array(lam), modal_loads, dt, alpha=alpha
+        sp.identity(lam.size) / model.g, sp.diags_array(lam), modal_loads, dt, alpha=alpha
     )
     q = integrator.run(inputs, progress=progress).y  # (T, k) modal coordinates
-    return q @ modal_outputs + inputs @ static.T, q[which] @ condensation.modes[:, keep].T
+    return q @ modal_outputs + inputs @ static.T, q[which] @ basis.modes[:, keep].T
 
 
 def simulate_fe_transient(
@@ -170,8 +184,9 @@ def simulate_fe_transient(
     ``highest_mode`` [rad/s] overrides :func:`highest_mode_of_interest` for the step; ``progress``
     shows a progress bar on stderr. ``route``: "condensed" integrates the free-surface modal
     coordinates of the exact condensation (``model.condensation``), "direct" the full sparse DAE;
-    both are the same HHT-α scheme and agree to round-off (see the module docstring). The direct
-    route avoids the dense condensation, for large 3-D meshes (give ``highest_mode`` there too).
+    both are the same HHT-α scheme and agree to round-off (see the module docstring), except on a
+    large free surface, where "condensed" integrates the sparse modes up to √SPARSE_REACH ω_max and
+    the others quasi-statically (the wall elevations within ~4e-4 of the complete scheme).
     """
     t = np.asarray(t, dtype=float)
     xdd_P, phi, phidd = (np.asarray(a, dtype=float) for a in (xdd_P, phi, phidd))
@@ -204,7 +219,9 @@ def simulate_fe_transient(
     which = np.unique(np.searchsorted(grid, np.asarray(snapshot_times, float).ravel() - dt / 2))
     which = which[which <= steps]
     if route == "condensed":
-        y, surface = _condensed_run(model, loads, functionals, inputs, dt, alpha, progress, which)
+        y, surface = _condensed_run(
+            model, loads, functionals, inputs, dt, alpha, progress, which, omega_max
+        )
         snapshots = surface @ snapshot_map[:, model.surface_dofs].T / (rho * g)
     elif route == "direct":
         integrator = HHTIntegrator(
