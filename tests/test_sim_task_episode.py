@@ -115,6 +115,7 @@ def test_the_episode_of_a_fastest_task_runs_at_the_duration_that_meets_its_limit
     task, record = tmp_path / "fast.toml", tmp_path / "fast.json"
     task.write_text("start = [0.30, -0.02, 0.20]\ngoal = [0.30, 0.02, 0.20]\nfastest = true\n")
     args = ["episode", "martini", "--task", str(task), "--max-pitch", "0.1", "--json", str(record)]
+    args += ["--sample-rate", "250", "--physics-rate", "500"]  # the search judged at 250 Hz
     assert main(args) == 0
     result = json.loads(record.read_text())
     assert result["fastest_bound"]["name"] == "pitch"

@@ -170,7 +170,9 @@ def prepare_task(
                 "pivot_height": args.pivot_height,
                 "control_modes": args.control_modes,
             }
-            duration, bound = fastest_task_duration(args, model, task, options, robot)
+            duration, bound = fastest_task_duration(
+                args, model, task, options, robot, control_rate=args.sample_rate
+            )
             task = replace(task, duration=duration, fastest=False)
         plan = plan_task(
             model,

@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 from sloshtray.control.task.fastest import fastest_task
 from sloshtray.control.task.spatial_plan import SpatialPlan, plan_task
 from sloshtray.control.task.task import Task
+from sloshtray.defaults import SAMPLE_RATE
 from sloshtray.files import write_json
 from sloshtray.identification.pendulum_model import PendulumModel
 
@@ -68,15 +69,17 @@ def fastest_task_duration(
     task: Task,
     options: dict,
     robot: RobotDescription | None,
+    control_rate: float = SAMPLE_RATE,
 ) -> tuple[float, LimitUse]:
     """The fastest duration of ``task`` within --max-pitch, --max-acceleration, its tolerance and,
     with ``robot``, that robot's joint speed and torque limits along the whole path (IK and inverse
-    dynamics at the episode's control rate); and the limit that bounds it."""
+    dynamics of the plan sampled at the episode's ``control_rate`` [Hz]); and the limit that bounds
+    it."""
     check = None
     if robot is not None:
         from sloshtray.sim.robot.task_reach import TaskFeasibility
 
-        check = TaskFeasibility.for_model(args.model, model, robot)
+        check = TaskFeasibility.for_model(args.model, model, robot, control_rate)
     return fastest_task(
         model,
         task,

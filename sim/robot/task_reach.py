@@ -19,7 +19,7 @@ from sloshtray.identification.geometry.container import load_container
 from sloshtray.identification.model_source import container_spec
 from sloshtray.identification.pendulum_model import PendulumModel
 from sloshtray.sim.robot.description import RobotDescription, load_robot
-from sloshtray.sim.robot.feasibility import RobotFeasibility
+from sloshtray.sim.robot.feasibility import CONTROL_RATE, RobotFeasibility
 from sloshtray.sim.robot.ik_tracker import build_ik_model, robot_label, solve_start_configuration
 from sloshtray.sim.robot.seeds import task_seed
 from sloshtray.sim.robot.workspace import DEFAULT_TOOL_POSITION, DEFAULT_TOOL_ROTATION
@@ -71,10 +71,14 @@ class TaskFeasibility(RobotFeasibility):
 
     @classmethod
     def for_model(
-        cls, spec: str, model: PendulumModel, robot: RobotDescription | None = None
+        cls,
+        spec: str,
+        model: PendulumModel,
+        robot: RobotDescription | None = None,
+        control_rate: float = CONTROL_RATE,
     ) -> TaskFeasibility:
         """The feasibility check of the glass ``model`` was identified from (axisymmetric only) on
-        ``robot`` (default: the UR3e)."""
+        ``robot`` (default: the UR3e), plans judged sampled at ``control_rate`` [Hz]."""
         needed_for = "the robot's limits need (or pass --no-robot-limits)"
         container = load_container(container_spec(spec, model.container, needed_for))
         if container.kind != "axisymmetric":
@@ -82,4 +86,4 @@ class TaskFeasibility(RobotFeasibility):
                 f"The robot limits need an axisymmetric glass; container {container.name!r} is a "
                 f"{container.kind}: pass --no-robot-limits."
             )
-        return cls(model, container.rim_profile(), robot=robot)
+        return cls(model, container.rim_profile(), control_rate=control_rate, robot=robot)
