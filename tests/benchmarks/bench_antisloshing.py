@@ -20,7 +20,7 @@ path, up to 900 degrees) is left out of both: the liquid of the axisymmetric cyl
 it (the linear model holds in the frame that does not yaw, so its figures are unchanged), and 900
 degrees is beyond the UR3e's wrist range.
 
-    python tests/benchmarks/bench_antisloshing.py [--scale 0.35] [--ramp F] [--stems STEM,...] [--linear]
+    python tests/benchmarks/bench_antisloshing.py [--scale 0.35] [--ramp F] [--stems STEM,...] [--linear] [--physics-rate 1000]
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ from sloshtray.control.task.path import fitted_to_samples
 from sloshtray.control.task.sampled_motion import sampled_response, tilt_frames, wall_elevation
 from sloshtray.control.task.spatial_plan import SpatialPlan, plan_task
 from sloshtray.control.task.task import Task
-from sloshtray.defaults import RESIDUAL_PERIODS
+from sloshtray.defaults import PHYSICS_RATE, RESIDUAL_PERIODS
 from sloshtray.errors import InputError
 from sloshtray.identification.model_source import container_of, load_model
 from sloshtray.identification.pendulum_model import PendulumModel
@@ -132,13 +132,16 @@ def compare(model, stem: str, scale: float, ramp: float | None = None) -> dict[s
     }
 
 
-def episode_figures(model: PendulumModel, plan: SpatialPlan, profile) -> tuple[float, float] | str:
+def episode_figures(
+    model: PendulumModel, plan: SpatialPlan, profile, physics_rate: float = PHYSICS_RATE
+) -> tuple[float, float] | str:
     """Peak and residual [mm] of the plan's UR3e episode in MuJoCo, or the sentence of its refusal
     (or of the check it failed: saturated torques, a contact, tracking beyond 1 mm)."""
     from sloshtray.sim.episode.run import EpisodeOptions, run_episode
 
     try:
-        result = run_episode(model, plan, profile, options=EpisodeOptions(pose_rate=0.0))
+        options = EpisodeOptions(physics_rate=physics_rate, pose_rate=0.0)
+        result = run_episode(model, plan, profile, options=options)
     except InputError as error:
         return str(error)
     record = result.record
@@ -175,6 +178,7 @@ def main() -> None:
     parser.add_argument("--ramp", type=float, default=None, help="cruise time law ramp fraction")
     parser.add_argument("--stems", default=None, help="comma list (default: all six)")
     parser.add_argument("--linear", action="store_true", help="the linear model only (no MuJoCo)")
+    parser.add_argument("--physics-rate", type=float, default=PHYSICS_RATE, help="MuJoCo [Hz]")
     args = parser.parse_args()
     model = load_model(MODEL)
     profile = container_of(model, MODEL, "the episode needs for the glass").rim_profile()
@@ -199,7 +203,7 @@ def main() -> None:
         if args.linear:
             sim = ["-", "-"]
         else:
-            sim = [episode_figures(model, plan, profile) for plan in (theirs, ours)]
+            sim = [episode_figures(model, p, profile, args.physics_rate) for p in (theirs, ours)]
         print(
             f"| `{stem}` | {theirs.duration:.2f} | {_pair(linear[0])} | {_pair(linear[1])} | "
             f"{_ratios(linear[1], linear[0])} | {_pair(sim[0])} | {_pair(sim[1])} | "
