@@ -146,7 +146,7 @@ def episode_figures(
         return str(error)
     record = result.record
     if record["max_torque_ratio"] >= 1:
-        return f"the joint torques saturate ({record['max_torque_ratio']:.3g} x the limit)"
+        return "the joint torques saturate: the servos cannot follow the plan (exit 3)"
     if record["arm_contact_seconds"] > 0:
         return f"the arm touches itself or the table ({record['arm_contact_seconds']:.3g} s)"
     if record["max_tracking_error_mm"] > 1.0:
