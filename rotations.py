@@ -38,9 +38,21 @@ def wxyz_from_matrix(rotation: npt.ArrayLike) -> np.ndarray:
 
 
 def rotation_angles(rotations_a: npt.ArrayLike, rotations_b: npt.ArrayLike) -> np.ndarray:
-    """Angles [rad] of the rotations R_aᵀ R_b between orientations (..., 3, 3), accurate near zero."""
-    relative = np.swapaxes(np.asarray(rotations_a, dtype=float), -1, -2) @ np.asarray(rotations_b)
-    return Rotation.from_matrix(relative).magnitude()
+    """Angles [rad] of the rotations R_aᵀ R_b between orientations (..., 3, 3), accurate near zero.
+
+    θ = atan2(sin θ, cos θ) with 2 cos θ = tr(R_aᵀ R_b) − 1 and 2 sin θ = |Σ_k a_k × b_k| (the columns
+    a_k, b_k: the relative rotation's antisymmetric part, turned into a's frame): accurate at every
+    angle, and without a matrix factorisation per row.
+    """
+    a, b = np.asarray(rotations_a, dtype=float), np.asarray(rotations_b, dtype=float)
+    ax, ay, az = a[..., 0, :], a[..., 1, :], a[..., 2, :]  # the columns' x, y, z: (..., 3) over k
+    bx, by, bz = b[..., 0, :], b[..., 1, :], b[..., 2, :]
+    cross_x = (ay * bz - az * by).sum(axis=-1)
+    cross_y = (az * bx - ax * bz).sum(axis=-1)
+    cross_z = (ax * by - ay * bx).sum(axis=-1)
+    sine = 0.5 * np.sqrt(cross_x**2 + cross_y**2 + cross_z**2)
+    cosine = 0.5 * ((a * b).sum(axis=(-2, -1)) - 1.0)
+    return np.arctan2(sine, cosine)
 
 
 def rotations_about(axis: npt.ArrayLike, angles: npt.ArrayLike) -> np.ndarray:

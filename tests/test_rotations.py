@@ -76,6 +76,18 @@ def test_rotation_angles_of_composed_rotations() -> None:
     np.testing.assert_allclose(rotation_angles(np.eye(3), tiny), [1e-10, 3e-9], rtol=1e-6)
 
 
+def test_rotation_angles_at_any_angle_and_orientation() -> None:
+    """Rotations by known angles about random axes, applied to random orientations: the angle
+    between them comes back at every angle, a half turn and one just short of it included."""
+    angles = np.concatenate([RNG.uniform(0.0, np.pi, 200), [np.pi, np.pi - 1e-7, 1e-7]])
+    axes = RNG.normal(size=(angles.size, 3))
+    axes /= np.linalg.norm(axes, axis=1, keepdims=True)
+    turns = np.array([expm(_skew(angle * axis)) for angle, axis in zip(angles, axes, strict=True)])
+    orientations = np.array([expm(_skew(v)) for v in RNG.normal(size=(angles.size, 3))])
+    measured = rotation_angles(orientations, orientations @ turns)
+    np.testing.assert_allclose(measured, angles, rtol=1e-9, atol=1e-14)
+
+
 def test_rotations_about_an_axis_are_the_exponential_of_its_skew_matrix() -> None:
     axis = RNG.normal(size=3)
     axis /= np.linalg.norm(axis)

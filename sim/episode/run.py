@@ -29,6 +29,7 @@ from sloshtray.defaults import PHYSICS_RATE
 from sloshtray.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
 from sloshtray.rotations import matrices_from_wxyz, rotation_angles
+from sloshtray.sim.episode.contacts import touching
 from sloshtray.sim.episode.glass_part import (
     GlassOptions,
     GlassPart,
@@ -66,7 +67,7 @@ SETTLE_PERIODS = 10.0  # [1/ω_1]
 SETTLE_DAMPING_RATIO = 1.0  # pendulum damping during the settling only
 BYTES_PER_PHYSICS_STEP = 1200
 """Memory of one physics step at peak: the rollout's states and sensors, the servo references and
-the traces (tracemalloc: 1030 B per step for the three-pendulum Martini episode)."""
+the traces, the contact check (tracemalloc: 1110 B per step for the three-pendulum Martini episode)."""
 
 
 @dataclass(frozen=True)
@@ -491,8 +492,8 @@ def _simulate(
 
     pose = [part.position_sensor, part.orientation_sensor]
     liquid = [part.com_sensor, part.velocity_sensor, part.angular_momentum_sensor]
-    sensors = physics.bind([scene.contact_sensor, *pose, *liquid, *scene.torque_sensors])
-    contacts, position, orientation, com, com_velocity, angular_momentum, *servo = (
+    sensors = physics.bind([*pose, *liquid, *scene.torque_sensors])
+    position, orientation, com, com_velocity, angular_momentum, *servo = (
         sensordata[:, a : a + n] for a, n in zip(sensors.adr, sensors.dim, strict=True)
     )
     robot = physics.bind(scene.joints)
@@ -525,7 +526,7 @@ def _simulate(
         joint_commands=q_ref,
         liquid_force=liquid_force,
         liquid_torque=liquid_torque,
-        arm_contacts=contacts[:, 0],
+        arm_contacts=touching(m, scene.contact_pairs, qpos).sum(axis=1),
     )
     every = max(1, round(1.0 / (pose_rate * m.opt.timestep))) if pose_rate > 0 else 0
     bodies = _body_poses(m, t[::every], qpos[::every]) if every else None

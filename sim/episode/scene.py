@@ -12,6 +12,7 @@ import numpy as np
 from dm_control import mjcf
 
 from sloshtray.errors import InputError
+from sloshtray.sim.episode.contacts import ContactPairs, arm_pairs
 from sloshtray.sim.episode.glass_part import GlassPart
 from sloshtray.sim.robot.description import RobotDescription, load_robot
 
@@ -29,7 +30,7 @@ class Scene:
         mjcf.Element
     ]  # whole actuator torque at each joint, gravcomp included [N m]
     robot: RobotDescription
-    contact_sensor: mjcf.Element  # contacts of the arm's geoms (itself, the table) found per step
+    contact_pairs: ContactPairs  # the arm's geom pairs that can touch (itself, the table)
 
     def set_joint_positions(self, q: np.ndarray) -> None:
         """Put the robot at joints q (n,) [rad] at rest, servos holding there, the liquid at rest."""
@@ -45,7 +46,9 @@ def build_scene(
 ) -> Scene:
     """The robot's scene with ``part`` attached at its flange site; timestep 1/physics_rate [s].
 
-    Gravity is the pendulum model's g, so the liquid bodies and the model agree.
+    Gravity is the pendulum model's g, so the liquid bodies and the model agree. Collision detection
+    is off: the arm's contacts are found after the physics, from its states
+    (:mod:`~sloshtray.sim.episode.contacts`).
     """
     if not (np.isfinite(physics_rate) and physics_rate > 0):
         raise InputError(f"--physics-rate must be a positive rate in Hz, got {physics_rate!r}")
@@ -62,14 +65,14 @@ def build_scene(
         scene.sensor.add("jointactuatorfrc", name=f"{name}_torque", joint=joint)
         for name, joint in zip(robot.actuators, joints, strict=True)
     ]
-    # The arm's subtree (the glass on it has no contacts): a self-collision or a link on the table.
+    # No collision detection in the physics: the contacts module checks the states afterwards.
+    scene.option.flag.contact = "disable"
+    physics = mjcf.Physics.from_mjcf_model(scene)
+    # The arm's subtree (the glass on it has no contacts): its geom pairs that can touch.
     arm = joints[0].parent
     while arm.parent.tag != "worldbody":
         arm = arm.parent
-    contact_sensor = scene.sensor.add(
-        "contact", name="arm_contacts", subtree1=arm, data="found", num=1
-    )
-    physics = mjcf.Physics.from_mjcf_model(scene)
+    pairs = arm_pairs(physics.model.ptr, int(physics.bind(arm).element_id))
     return Scene(
         mjcf_model=scene,
         physics=physics,
@@ -78,5 +81,5 @@ def build_scene(
         actuators=actuators,
         torque_sensors=torque_sensors,
         robot=robot,
-        contact_sensor=contact_sensor,
+        contact_pairs=pairs,
     )
