@@ -16,14 +16,19 @@ zero at both ends, r = 2N' + 2):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from sloshtray.control.flat_output import FlatOutput, flat_output
 from sloshtray.control.rest_to_rest import shaped_transition, transition
 from sloshtray.control.robust_time_law import null_coefficients, nulling_transition
-from sloshtray.control.tray_system import check_control_modes, check_tray, tray_system
+from sloshtray.control.tray_system import (
+    TraySystem,
+    check_control_modes,
+    check_tray,
+    tray_system,
+)
 from sloshtray.control.tray_tuning import TrayTuning, tune_tray_length
 from sloshtray.defaults import METHODS
 from sloshtray.errors import InputError
@@ -45,6 +50,7 @@ class Design:
     flat: FlatOutput | None = None
     spectral_zeros: tuple[float, ...] = ()  # ω [rad/s] where the time law's rate spectrum vanishes
     spectral_double_zeros: tuple[float, ...] = ()  # ... where its derivative in ω vanishes too
+    system: TraySystem | None = None  # the tray system (21) of the flat output
 
 
 @dataclass(frozen=True)
@@ -66,16 +72,20 @@ def design(
     if method in ("tray", "tray-robust"):
         tuning = tune_tray_length(model, pivot_height, tray_mass, control_modes)
         flat = flat_output(tuning.system.A, tuning.system.b, uncontrollable=2)
+        tuned = Design(
+            method, r, pivot_height, tuning.tray_length, tuning, flat, system=tuning.system
+        )
         if method == "tray":
-            return Design(method, r, pivot_height, tuning.tray_length, tuning, flat)
+            return tuned
         # Every pendulum's frequency nulled, the tuned (first) one doubly: README, "The robust tray".
         zeros = tuple(float(w) for w in model.natural_frequencies)
-        return Design(method, r, pivot_height, tuning.tray_length, tuning, flat, zeros, zeros[:1])
+        return replace(tuned, spectral_zeros=zeros, spectral_double_zeros=zeros[:1])
     if method == "tray-untuned":
         check_tray(pivot_height, tray_mass)
         length = model.centre_of_mass_depth
         system = tray_system(model, pivot_height, tray_mass, length, control_modes=0)
-        return Design(method, r, pivot_height, length, None, flat_output(system.A, system.b, 0))
+        flat = flat_output(system.A, system.b, 0)
+        return Design(method, r, pivot_height, length, None, flat, system=system)
     return Design(method, r, 0.0, None)
 
 

@@ -153,19 +153,38 @@ def pendulum_response(
     n = model.n_pendulums
     zeta = np.zeros(n) if damping_ratios is None else np.asarray(damping_ratios, float).reshape(n)
     x0 = np.zeros((n, 2)) if initial is None else np.asarray(initial, float).reshape(n, 2)
-    uniform = np.ptp(steps) <= _UNIFORM_TOLERANCE * steps.mean()
     angles, rates = np.empty((t.size, n)), np.empty((t.size, n))
     for i, (p, omega) in enumerate(zip(model.pendulums, model.natural_frequencies, strict=True)):
 
         def drive(force: np.ndarray, phidd: np.ndarray, p=p) -> np.ndarray:
             return (force - p.mass_depth * phidd) / p.l
 
-        inputs = [drive(*signals)] + ([] if rates_in is None else [drive(*rates_in)])
-        if uniform:
-            states = _uniform_response(
-                inputs, x0[i], float(omega), float(zeta[i]), float(steps.mean())
-            )
-        else:
-            states = _stepwise_response(inputs, x0[i], float(omega), float(zeta[i]), steps)
+        states = oscillator_response(
+            t,
+            float(omega),
+            drive(*signals),
+            None if rates_in is None else drive(*rates_in),
+            float(zeta[i]),
+            x0[i],
+        )
         angles[:, i], rates[:, i] = states[:, 0], states[:, 1]
     return angles, rates
+
+
+def oscillator_response(
+    t: np.ndarray,
+    omega: float,
+    drive: np.ndarray,
+    drive_rate: np.ndarray | None = None,
+    zeta: float = 0.0,
+    initial: np.ndarray | None = None,
+) -> np.ndarray:
+    """States [y, ẏ] (T, 2) of ÿ + 2ζω ẏ + ω² y = u(t) on the increasing times t (T,), from
+    ``initial`` [y, ẏ] (default rest): u = ``drive`` (T,) held first-order, or with ``drive_rate``
+    u̇ (T,) by the cubic Hermite hold, each step integrated exactly."""
+    steps = np.diff(t)
+    x0 = np.zeros(2) if initial is None else np.asarray(initial, float)
+    inputs = [drive] + ([] if drive_rate is None else [drive_rate])
+    if np.ptp(steps) <= _UNIFORM_TOLERANCE * steps.mean():
+        return _uniform_response(inputs, x0, omega, zeta, float(steps.mean()))
+    return _stepwise_response(inputs, x0, omega, zeta, steps)

@@ -19,7 +19,7 @@ def _regularised_beta(tau: np.ndarray, r: int) -> np.ndarray:
     return sum(comb(n, j) * tau**j * (1 - tau) ** (n - j) for j in range(r + 1, n + 1))
 
 
-def _bump_derivative(tau: np.ndarray, r: int, m: int) -> np.ndarray:
+def bump_derivative(tau: np.ndarray, r: int, m: int) -> np.ndarray:
     """d^m/dτ^m [τ^r (1 − τ)^r] by Leibniz's rule, a sum of bounded products (no large cancelling
     power-series coefficients, which cost digits in the high derivatives the flat output needs)."""
     total = np.zeros_like(tau)
@@ -50,7 +50,7 @@ def transition(t: npt.ArrayLike, duration: float, zero_derivatives: int, orders:
     scale = factorial(2 * r + 1) / factorial(r) ** 2
     for k in range(1, orders):
         inside = closed if k > r else interior
-        out[k, inside] = scale * _bump_derivative(tau[inside], r, k - 1) / duration**k
+        out[k, inside] = scale * bump_derivative(tau[inside], r, k - 1) / duration**k
     return out
 
 

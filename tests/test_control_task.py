@@ -37,7 +37,7 @@ def _line(start, goal, duration=1.6, **extra):
 def test_the_paper_task_is_the_straight_line_plan(model):
     """The 2-D pose (Rodrigues tilt, 2-D compensation, goal shift) reduces to large_pitch's 1-D one."""
     task = load_task("paper")
-    spatial = plan_task(model, task, sample_rate=RATE)
+    spatial = plan_task(model, task, sample_rate=RATE, varying_g=False)
     line = plan_maneuver(model, sample_rate=RATE)
     tr = line.trajectory
     origin = spatial.trajectory.origin[0] - task.start
@@ -121,8 +121,8 @@ def test_the_vertical_term_against_a_direct_integration(model):
 def test_the_cruise_time_law_rests_at_both_ends_and_cruises_between(model):
     """Cruise law: s from 0 to 1, derivatives 1..r zero at both ends, the even speed 1/(T − T_r)
     between the ramps, s the integral of ṡ (trapezoid, against the closed form); a line planned on
-    it leaves the modes the tray controls (1 and 2 of 3) at rest at constant g, the container upright
-    does not."""
+    it leaves the modes the tray controls (1 and 2 of 3) at rest under the time-varying g, the
+    container upright does not."""
     t = np.linspace(0.0, 2.0, 40001)
     s = time_law(t, 2.0, 6, 8, ramp=0.25)
     assert s[0, 0] == 0.0 and s[0, -1] == pytest.approx(1.0, abs=1e-14)
@@ -133,7 +133,7 @@ def test_the_cruise_time_law_rests_at_both_ends_and_cruises_between(model):
     task = _line([0.0, 0.3, 0.25], [0.3, 0.3, 0.25], ramp=0.25)
     tray = plan_task(model, task, sample_rate=RATE).summary
     upright = plan_task(model, task, method="upright", sample_rate=RATE).summary
-    assert max(tray["residual_rad_constant_g"][:2]) < 1e-6 < 1e-3 < max(upright["residual_rad"][:2])
+    assert max(tray["residual_rad"][:2]) < 1e-6 < 1e-3 < max(upright["residual_rad"][:2])
 
 
 def test_chain_rule_against_polynomial_composition():

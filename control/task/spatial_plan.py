@@ -25,10 +25,8 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.spatial import cKDTree
 
-from sloshtray.control.large_pitch import hermite_integral
-from sloshtray.control.maneuvers import Design, Motion, design, flat_motion
+from sloshtray.control.maneuvers import Design, design
 from sloshtray.control.planner import TimedPlan, check_sample_rate, linear_check, sample_times
 from sloshtray.control.slosh_measures import amplitude as slosh_amplitude
 from sloshtray.control.slosh_measures import first_mode_period, slosh_windows
@@ -36,6 +34,8 @@ from sloshtray.control.task import jets
 from sloshtray.control.task.sampled_motion import wall_elevation
 from sloshtray.control.task.task import Task
 from sloshtray.control.task.time_law import compose, time_law
+from sloshtray.control.task.tray_pose import check_tolerance, path_deviation, tray_pose
+from sloshtray.control.task.varying_gravity import specific_force
 from sloshtray.control.task.vertical_check import linear_check_with_vertical
 from sloshtray.defaults import (
     CONTROL_MODES,
@@ -49,8 +49,6 @@ from sloshtray.files import atomic_output, csv_header
 from sloshtray.identification.pendulum_model import PendulumModel
 
 SPATIAL_METHODS = ("tray", "tray-untuned", "upright")
-_MAX_TILT = 1.0  # [rad]
-_SHIFT_ITERATIONS = 30
 UP = np.array([0.0, 0.0, 1.0])
 
 
@@ -149,120 +147,6 @@ def _check_container(model: PendulumModel, task: Task) -> None:
         )
 
 
-def _tilted_origin(
-    t: np.ndarray,
-    end: int,
-    start: np.ndarray,
-    motions: list[Motion],
-    vertical: Motion,
-    pivot_height: float,
-    g: float,
-    time_law_rates: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Origin (4, T, 3), tilt (4, T, 2), tilt rotation (4, T, 3, 3), pivot (4, T, 3) of a tray plan;
-    ``time_law_rates`` are s(t) and its derivatives (≥ 3, T)."""
-    lp = pivot_height
-    tilt = np.stack([m.pitch for m in motions], axis=-1)
-    pivot = np.stack([m.pivot for m in (*motions, vertical)], -1)
-    pivot[0] += start
-    rotation = jets.tilt_rotation(tilt[..., 0], tilt[..., 1])
-    unit = np.zeros((4, t.size))
-    unit[0] = 1.0
-    # Vertically the container follows the map y_f -> x_P - L_P φ of the horizontal axes applied to
-    # c_z(s(t)) (any smooth rest-to-rest height is allowed; this one keeps the container on a straight
-    # path, to first order), plus the tray's lift L_P (1 - R_zz).
-    height = vertical.pivot - lp * vertical.pitch
-    z = height + lp * (unit - rotation[..., 2, 2])
-    # The linear design's lateral specific force of each axis and its rate, (T, 2).
-    force = np.stack([m.pivot[2] - lp * m.pitch[2] - g * m.pitch[0] for m in motions], -1)
-    force_rate = np.stack([m.pivot[3] - lp * m.pitch[3] - g * m.pitch[1] for m in motions], -1)
-    A, A_rate = (np.swapaxes(rotation[k, :, :2, :2], -1, -2) for k in (0, 1))  # A[i, j] = R[j, i]
-    axial = (z[2] + g)[:, None]
-    rhs = force - rotation[0, :, 2, :2] * axial
-    acceleration = np.linalg.solve(A, rhs[..., None])[..., 0]
-    rhs_rate = (
-        force_rate
-        - (A_rate @ acceleration[..., None])[..., 0]
-        - rotation[1, :, 2, :2] * axial
-        - rotation[0, :, 2, :2] * z[3][:, None]
-    )
-    jerk = np.linalg.solve(A, rhs_rate[..., None])[..., 0]
-    origin = np.zeros((4, t.size, 3))
-    move = slice(0, end + 1)
-    for a in range(2):
-        # A climb makes the horizontal acceleration's extra term z̈ tan φ even about the middle of
-        # the move, so the container would not stop: its end velocity is taken out along ṡ(t).
-        stop = hermite_integral(t[move], acceleration[move, a], jerk[move, a])[-1]
-        acceleration[:, a] -= stop * time_law_rates[1]
-        jerk[:, a] -= stop * time_law_rates[2]
-        velocity = hermite_integral(t[move], acceleration[move, a], jerk[move, a])
-        position = hermite_integral(t[move], velocity, acceleration[move, a])
-        origin[0, :, a] = start[a] + position[-1]
-        origin[0, move, a] = start[a] + position
-        origin[1, move, a] = velocity
-        origin[2, move, a], origin[3, move, a] = acceleration[move, a], jerk[move, a]
-    origin[:, :, 2] = z
-    origin[0, :, 2] += start[2]
-    return origin, tilt, rotation, pivot
-
-
-def _tray_pose(
-    model: PendulumModel,
-    plan_design: Design,
-    task: Task,
-    t: np.ndarray,
-    end: int,
-    s: np.ndarray,
-    curve: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """The tray plan's pose, with the shift δ s(t) that puts the container at the goal (at rest)."""
-    lp, g = plan_design.pivot_height, model.g
-    relative = curve - curve[0, 0] * (np.arange(curve.shape[0]) == 0)[:, None, None]
-    shift, jacobian, previous = np.zeros(2), np.eye(2), None
-    vertical = flat_motion(plan_design.flat, relative[:, :, 2])
-    scale = max(task.path.length, 1e-3)
-    for _ in range(_SHIFT_ITERATIONS):
-        motions = [
-            flat_motion(plan_design.flat, relative[:, :, a] + shift[a] * s[: curve.shape[0]])
-            for a in range(2)
-        ]
-        tilt_peak = max(float(np.abs(m.pitch[0]).max()) for m in motions)
-        if tilt_peak >= _MAX_TILT:
-            raise InputError(
-                f"The duration {t[end]:g} s is too short for this task on the virtual tray: it "
-                f"would tilt the container by {tilt_peak:.2f} rad or more, beyond the small-angle "
-                "design; choose a longer duration."
-            )
-        pose = _tilted_origin(t, end, task.start, motions, vertical, lp, g, s)
-        miss = task.goal[:2] - pose[0][0, end, :2]
-        if np.abs(miss).max() <= 1e-12 * scale:
-            return pose
-        if previous is not None:  # Broyden's update of the end point's Jacobian in the shift
-            step, change = shift - previous[0], previous[1] - miss
-            jacobian += np.outer(change - jacobian @ step, step) / (step @ step)
-        previous = (shift.copy(), miss)
-        shift = shift + np.linalg.solve(jacobian, miss)
-    raise InputError(
-        "The container's end point did not converge onto the goal; choose a longer duration."
-    )
-
-
-def _deviation(task: Task, origin: np.ndarray, lift: np.ndarray) -> tuple[np.ndarray, list[float]]:
-    """Distance (T,) [m] of the container origin (without the tray's lift) from the path, and the
-    closest approach [m] to each via-point."""
-    points = origin[0] - lift[:, None] * UP
-    dense = task.path.dense(4001)
-    _, nearest = cKDTree(dense).query(points)
-    distance = np.full(points.shape[0], np.inf)
-    for first in (np.maximum(nearest - 1, 0), np.minimum(nearest, dense.shape[0] - 2)):
-        start, step = dense[first], dense[first + 1] - dense[first]  # the two segments about it
-        length2 = np.maximum((step**2).sum(axis=1), 1e-30)
-        u = np.clip(((points - start) * step).sum(axis=1) / length2, 0.0, 1.0)
-        distance = np.minimum(distance, np.linalg.norm(start + u[:, None] * step - points, axis=1))
-    via = [float(np.linalg.norm(points - v, axis=1).min()) for v in task.via]
-    return distance, via
-
-
 def plan_task(
     model: PendulumModel,
     task: Task,
@@ -274,9 +158,12 @@ def plan_task(
     control_modes: int = CONTROL_MODES,
     sample_rate: float = SAMPLE_RATE,
     hold: float | None = None,
+    varying_g: bool = True,
 ) -> SpatialPlan:
     """Plan ``task`` by ``method`` (tray, tray-untuned or upright) in ``duration`` [s] (the task's own
-    by default) and check it (linear check with the vertical term, both axes, all N pendulums)."""
+    by default) and check it (linear check with the vertical term, both axes, all N pendulums).
+    ``varying_g`` (default): the tray's flat outputs corrected so that its modes rest under the
+    pose's time-varying axial specific force (:mod:`.varying_gravity`); False: the constant-g design."""
     if method not in SPATIAL_METHODS:
         raise InputError(f"A task is planned by {', '.join(SPATIAL_METHODS)}, not {method!r}.")
     duration = task.duration if duration is None else duration
@@ -298,7 +185,9 @@ def plan_task(
         tilt = np.zeros((4, t.size, 2))
         rotation = jets.tilt_rotation(tilt[..., 0], tilt[..., 1])
     else:
-        origin, tilt, rotation, pivot = _tray_pose(model, plan_design, task, t, end, s, curve)
+        origin, tilt, rotation, pivot = tray_pose(
+            model, plan_design, task, t, end, s, curve, varying_g
+        )
     yaw = np.zeros(t.size) if task.yaw is None else task.yaw[0] + task.turn * s[0]
     angles, rates, force, constant_g = _linear_check(model, t, end, origin, tilt, rotation)
     trajectory = SpatialTrajectory(
@@ -336,12 +225,7 @@ def _linear_check(
 
     f' = R^T (a_O + g e_z) is recomputed from the pose itself (not taken from the design's F).
     """
-    g = model.g
-    world, world_rate = origin[2] + g * UP, origin[3]
-    force = np.einsum("tji,tj->ti", rotation[0], world)
-    force_rate = np.einsum("tji,tj->ti", rotation[1], world) + np.einsum(
-        "tji,tj->ti", rotation[0], world_rate
-    )
+    force, force_rate = specific_force(origin, rotation, model.g)
     shape = (t.size, model.n_pendulums, 2)
     angles, rates, constant_g = np.zeros(shape), np.zeros(shape), np.zeros((2, *shape))
     for a in range(2):
@@ -372,7 +256,7 @@ def _summary(
     during, after = slosh_windows(t, duration, first_mode_period(model))
     swing = amplitude(model, trajectory.angles, trajectory.angle_rates)
     lift = trajectory.pivot_height * (1 - trajectory.tilt_rotation[0, :, 2, 2])
-    deviation, via = _deviation(task, trajectory.origin, lift)
+    deviation, via = path_deviation(task, trajectory.origin, lift)
     acceleration = np.linalg.norm(trajectory.origin[2], axis=1)
     tilt = np.hypot(trajectory.tilt[0, :, 0], trajectory.tilt[0, :, 1])
     summary: dict[str, Any] = {
@@ -405,11 +289,5 @@ def _summary(
         summary["peak_elevation_mm"] = float(eta[during].max() * 1e3)
         if after.any():
             summary["residual_elevation_mm"] = float(eta[after].max() * 1e3)
-    if deviation.max() > task.tolerance:
-        needed = duration * math.sqrt(deviation.max() / task.tolerance)
-        raise InputError(
-            f"The duration {duration:g} s is too short for the tolerance: the container would leave "
-            f"the path by {deviation.max() * 1e3:.3g} mm, more than {task.tolerance * 1e3:g} mm; "
-            f"choose about {needed:.2g} s or more, or a larger tolerance."
-        )
+    check_tolerance(task, duration, float(deviation.max()))
     return summary

@@ -5,23 +5,64 @@ replaces g by the axial specific force f_z' = g + z̈ (DESIGN.md, turn 2):
 
     l_i φ̈_i + f_z'(t) φ_i = f_x' − D_i φ̈        (f_x' the exact lateral specific force)
 
-The time-varying stiffness is handled as a forcing, −(f_z' − g) φ_i, by Picard iteration on the
-planner's exact constant-g check (:func:`~sloshtray.control.planner.linear_check`); the iteration of a
-linear Volterra equation converges for any perturbation, here in a few dozen sweeps.
+that is ÿ + ω² σ(t) y = u(t) with ω² = g/l_i, σ = f_z'/g and u = (f_x' − D_i φ̈)/l_i. The
+time-varying part of the stiffness, σ − σ̄ about its mean over the move, is handled as a forcing,
+−ω²(σ − σ̄) y, by Picard iteration on the exact Hermite-hold response of ÿ + ω² σ̄ y
+(:func:`~sloshtray.control.pendulum_response.oscillator_response`); the iteration of a linear
+Volterra equation converges for any perturbation, here in a few dozen sweeps. After the move the
+container rests (σ = 1, u = 0) and the pendulums swing freely. The planner's design for the
+time-varying g (:mod:`.varying_gravity`) solves its modal equations with the same function.
 """
 
 from __future__ import annotations
 
-from dataclasses import replace
+import math
 
 import numpy as np
 
-from sloshtray.control.planner import linear_check
+from sloshtray.control.pendulum_response import oscillator_response
 from sloshtray.errors import SloshtrayError
 from sloshtray.identification.pendulum_model import PendulumModel
 
 MAX_SWEEPS = 400
-TOLERANCE = 1e-10  # relative change of the angles between two sweeps
+TOLERANCE = 1e-10  # relative change of the response between two sweeps
+
+
+def varying_stiffness_response(
+    t: np.ndarray,
+    end: int,
+    omega: float,
+    scale: np.ndarray,
+    scale_rate: np.ndarray,
+    drive: np.ndarray,
+    drive_rate: np.ndarray,
+    guess: np.ndarray | None = None,
+) -> np.ndarray:
+    """States [y, ẏ] (T, 2) of ÿ + ω² σ(t) y = u(t) from rest: σ = ``scale`` and u = ``drive``
+    (T,) with their rates over the move t[0..end], then free with σ = 1 after it; ``guess``
+    (end + 1, 2) starts the iteration (default rest)."""
+    move = slice(0, end + 1)
+    scale, scale_rate = scale[move], scale_rate[move]
+    mean = round(float(scale.mean()), 3)  # any constant is exact; rounded, the steps are cached
+    stiffness, shift = omega**2, scale - mean
+    states = np.zeros((end + 1, 2)) if guess is None else guess
+    for _ in range(MAX_SWEEPS):
+        extra = -stiffness * shift * states[:, 0]
+        extra_rate = -stiffness * (scale_rate * states[:, 0] + shift * states[:, 1])
+        new = oscillator_response(
+            t[move], omega * math.sqrt(mean), drive[move] + extra, drive_rate[move] + extra_rate
+        )
+        change = np.abs(new[:, 0] - states[:, 0]).max()
+        states = new
+        if change <= TOLERANCE * np.abs(states[:, 0]).max():
+            break
+    else:
+        raise SloshtrayError("The response under the time-varying stiffness did not converge.")
+    if t.size == end + 1:
+        return states
+    rest = np.zeros(t.size - end)
+    after = oscillator_response(t[end:], omega, rest, rest, initial=states[-1])
+    return np.vstack([states, after[1:]])
 
 
 def linear_check_with_vertical(
@@ -37,22 +78,18 @@ def linear_check_with_vertical(
     """Angles and rates (T, N) under f_x' (T,), the pitch (4, T) and the axial specific force f_z' (T,)."""
     g = model.g
     angles, rates = np.zeros((t.size, model.n_pendulums)), np.zeros((t.size, model.n_pendulums))
-    for i, pendulum in enumerate(model.pendulums):
-        single = replace(model, pendulums=(pendulum,), elevation=None)
-        phi, phid = np.zeros(t.size), np.zeros(t.size)
-        for _ in range(MAX_SWEEPS):
-            extra = -(axial - g) * phi
-            extra_rate = -(axial_rate * phi + (axial - g) * phid)
-            new, new_rate = linear_check(
-                single, t, end, force + extra, force_rate + extra_rate, pitch
+    for i, (pendulum, omega) in enumerate(
+        zip(model.pendulums, model.natural_frequencies, strict=True)
+    ):
+        drive = (force - pendulum.mass_depth * pitch[2]) / pendulum.l
+        drive_rate = (force_rate - pendulum.mass_depth * pitch[3]) / pendulum.l
+        try:
+            states = varying_stiffness_response(
+                t, end, float(omega), axial / g, axial_rate / g, drive, drive_rate
             )
-            change = np.abs(new[:, 0] - phi).max()
-            phi, phid = new[:, 0], new_rate[:, 0]
-            if change <= TOLERANCE * np.abs(phi).max():
-                break
-        else:
+        except SloshtrayError:
             raise SloshtrayError(
                 f"The linear check with the vertical term did not converge for pendulum {i + 1}."
-            )
-        angles[:, i], rates[:, i] = phi, phid
+            ) from None
+        angles[:, i], rates[:, i] = states[:, 0], states[:, 1]
     return angles, rates
