@@ -20,7 +20,7 @@ path, up to 900 degrees) is left out of both: the liquid of the axisymmetric cyl
 it (the linear model holds in the frame that does not yaw, so its figures are unchanged), and 900
 degrees is beyond the UR3e's wrist range.
 
-    python tests/benchmarks/bench_antisloshing.py [--scale 0.35] [--ramp F] [--stems STEM,...] [--linear] [--physics-rate 1000]
+    python tests/benchmarks/bench_antisloshing.py [--scale 0.35] [--ramp F] [--stems STEM,...] [--linear] [--physics-rate 1000] [--constant-g]
 """
 
 from __future__ import annotations
@@ -74,11 +74,16 @@ def elevation_figures(model, t, positions, rotations, duration) -> tuple[float, 
 
 
 def plans(
-    model: PendulumModel, stem: str, scale: float, ramp: float | None = None
+    model: PendulumModel,
+    stem: str,
+    scale: float,
+    ramp: float | None = None,
+    varying_g: bool = True,
 ) -> tuple[SpatialPlan, SpatialPlan, SpatialPlan]:
     """Theirs (the upstream timing, as given), ours (the tray's re-timing in the same duration) and
     upright on our time law, of one path scaled by ``scale`` and centred on CENTRE; ours on the
-    polynomial time law (29), or on the cruise law with speed ramps of ``ramp`` x T."""
+    polynomial time law (29), or on the cruise law with speed ramps of ``ramp`` x T; ours designed
+    for the time-varying g (default) or, ``varying_g=False``, for constant g."""
     t, positions, rotations = read_trajectory(TRACES / f"{stem}_trajectory.csv")
     first, last = motion_window(t, positions, rotations)
     hold = RESIDUAL_PERIODS * first_mode_period(model) + 0.2
@@ -103,7 +108,7 @@ def plans(
         TOLERANCE,
         ramp,
     )
-    ours = plan_task(model, task, sample_rate=1.0 / dt, hold=hold)
+    ours = plan_task(model, task, sample_rate=1.0 / dt, hold=hold, varying_g=varying_g)
     upright = plan_task(model, task, method="upright", sample_rate=1.0 / dt, hold=hold)
     return theirs, ours, upright
 
@@ -179,6 +184,9 @@ def main() -> None:
     parser.add_argument("--stems", default=None, help="comma list (default: all six)")
     parser.add_argument("--linear", action="store_true", help="the linear model only (no MuJoCo)")
     parser.add_argument("--physics-rate", type=float, default=PHYSICS_RATE, help="MuJoCo [Hz]")
+    parser.add_argument(
+        "--constant-g", action="store_true", help="our tray designed for constant g (as before)"
+    )
     args = parser.parse_args()
     model = load_model(MODEL)
     profile = container_of(model, MODEL, "the episode needs for the glass").rim_profile()
@@ -195,7 +203,9 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     for stem in stems:
         try:
-            theirs, ours, upright = plans(model, stem, args.scale, args.ramp)
+            theirs, ours, upright = plans(
+                model, stem, args.scale, args.ramp, varying_g=not args.constant_g
+            )
         except InputError as error:
             print(f"| `{stem}` | not re-timed: {error} |", flush=True)
             continue
