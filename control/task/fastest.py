@@ -3,7 +3,10 @@
 The same bisection as the straight line (:func:`~sloshtray.control.planner.shortest_duration`): peak
 tilt and container acceleration, the task's deviation tolerance (a plan beyond it is refused), and a
 further check (the robot's: IK along the whole 3-D path, joint speeds and torques); the limit that
-bounds the duration is named as for the straight line.
+bounds the duration is named as for the straight line. The bisection plans with the constant-g tray
+design (its tilt, acceleration and path differ from the time-varying design's by O(f_z'/g − 1), and
+it costs a fifth); the duration found is then planned with the time-varying design and lengthened,
+by doubling steps of the tolerance and a bisection, until that plan meets the limits too.
 """
 
 from __future__ import annotations
@@ -33,9 +36,17 @@ def fastest_task(
 ) -> tuple[float, LimitUse]:
     """The shortest duration [s] of ``task`` and the limit that bounds it (the one used most)."""
 
-    def ok(duration: float) -> bool:
+    def ok(duration: float, varying_g: bool) -> bool:
         try:
-            plan = plan_task(model, task, method=method, duration=duration, hold=0.0, **options)
+            plan = plan_task(
+                model,
+                task,
+                method=method,
+                duration=duration,
+                hold=0.0,
+                varying_g=varying_g,
+                **options,
+            )
         except InputError:  # too short for the tilt or the tolerance
             return False
         s = plan.summary
@@ -45,7 +56,15 @@ def fastest_task(
             and (check is None or bool(check(plan)))
         )
 
-    duration = shortest_duration(ok, tolerance, f"the task {task.name!r}")
+    duration = shortest_duration(lambda d: ok(d, False), tolerance, f"the task {task.name!r}")
+    low, step = duration, tolerance
+    while not ok(duration, True):
+        low, duration, step = duration, duration + step, 2 * step
+        if step > duration:
+            raise InputError(f"No duration meets the limits for the task {task.name!r}.")
+    while duration - low > tolerance and low != duration:
+        middle = 0.5 * (low + duration)
+        low, duration = (low, middle) if ok(middle, True) else (middle, duration)
     plan = plan_task(model, task, method=method, duration=duration, hold=0.0, **options)
     s = plan.summary
     uses = [
