@@ -17,7 +17,7 @@ import math
 import os
 import stat
 import tempfile
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import IO, Any
 
@@ -233,18 +233,25 @@ def _non_finite_field(value: Any, where: str = "") -> str | None:
 
 
 def versioned(record: Mapping[str, Any], schema: str) -> dict[str, Any]:
-    """``record`` headed by its schema id (e.g. "sloshtray.plan/1") and the sloshtray version that
-    wrote it, as every JSON document and CSV header of the command line is."""
+    """``record`` headed by its schema id (e.g. "sloshtray.plan/1"), the sloshtray version that
+    wrote it, as every JSON document and CSV header of the command line is, and the units of its
+    numbers (:func:`sloshtray.units.units_of`)."""
     from sloshtray import __version__
+    from sloshtray.units import units_of
 
-    return {"schema": schema, "sloshtray_version": __version__, **record}
+    body = {key: value for key, value in record.items() if key != "units"}
+    units = record.get("units", units_of(body))
+    return {"schema": schema, "sloshtray_version": __version__, "units": units, **body}
 
 
-def csv_header(schema: str, fields: Mapping[str, Any]) -> str:
+def csv_header(schema: str, fields: Mapping[str, Any], columns: Sequence[str]) -> str:
     """The head of every CSV the command line writes: '# key: value' lines (JSON values) giving
-    the schema id, the version (:func:`versioned`) and ``fields`` (e.g. the units), before the
-    column names. :func:`read_csv_header` reads them back; a file without them has none."""
-    return header_lines(versioned(fields, schema))
+    the schema id, the version, the units of ``columns`` and of the numbers in ``fields``
+    (:func:`versioned`), then ``fields``, before the column names. :func:`read_csv_header` reads them
+    back; a file without them has none."""
+    from sloshtray.units import column_units
+
+    return header_lines(versioned({"units": column_units(list(columns), fields), **fields}, schema))
 
 
 def header_lines(fields: Mapping[str, Any]) -> str:

@@ -98,9 +98,8 @@ class Trajectory:
         header = list(CSV_COLUMNS[:7]) + [f"phi_{i + 1}" for i in range(n)] + list(CSV_COLUMNS[7:])
         columns = [self.t, self.x_P, self.xd_P, self.xdd_P, self.phi, self.phid, self.phidd]
         table = np.column_stack([*columns, self.angles, self.x_O, self._lift()[0]])
-        units = {"t": "s", "x_P, x_O, z_O": "m", "phi, phi_i": "rad", "derivatives": "per s"}
         with atomic_output(path) as handle:
-            handle.write(csv_header(CSV_SCHEMA, {"units": units}))
+            handle.write(csv_header(CSV_SCHEMA, {}, header))
             np.savetxt(
                 handle, table, delimiter=",", header=",".join(header), comments="", fmt="%.12g"
             )

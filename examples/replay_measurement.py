@@ -27,7 +27,7 @@ def main() -> None:
         f"{comparison.peak_predicted * 1e3:.1f} mm; NRMSE during the motion {comparison.nrmse_motion:.2f}"
     )
     for assumption, figures in result.traces[0].sensitivity.items():
-        print(f"  {assumption}: peak predicted {figures['peak_predicted'] * 1e3:.1f} mm")
+        print(f"  {assumption}: peak predicted {figures['peak_predicted_mm']:.1f} mm")
     if args.plot:
         result.plot(args.plot)
 

@@ -10,6 +10,7 @@ from sloshtray.files import read_csv_header
 from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.model_json import write_model
 from sloshtray.sim import cli
+from sloshtray.units import unit_of
 
 
 @pytest.fixture
@@ -33,7 +34,7 @@ def test_plan_writes_csv_json_and_plot(main, model_file, tmp_path, capsys):
     assert "tray length L_T   43." in capsys.readouterr().out
     lines = out.read_text().splitlines()
     head = read_csv_header(lines)
-    assert head["schema"] == "sloshtray.trajectory/1" and head["units"]["phi, phi_i"] == "rad"
+    assert head["schema"] == "sloshtray.trajectory/1" and unit_of("phi_2", head["units"]) == "rad"
     assert head["sloshtray_version"] == sloshtray.__version__
     body = [line for line in lines if not line.startswith("#")]
     names = ["t", "x_P", "xd_P", "xdd_P", "phi", "phid", "phidd", "phi_1", "phi_2", "phi_3"]

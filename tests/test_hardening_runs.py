@@ -4,6 +4,7 @@ or lose points (issue 16, class 8), and an episode that cannot follow its plan (
 import os
 
 import pytest
+from units_check import assert_units_declared
 
 from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.model_json import model_to_dict, write_model
@@ -81,3 +82,4 @@ def test_an_episode_that_cannot_follow_its_plan_fails_in_its_exit_status(tmp_pat
     err = capsys.readouterr().err
     assert "the joint torques saturate" in err and "exceeds --max-tracking-error 1 mm" in err
     assert record.exists()  # the figures are kept for inspection; the status says they failed
+    assert_units_declared(record)  # the episode JSON states the unit of each of its numbers

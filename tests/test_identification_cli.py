@@ -4,6 +4,7 @@ import json
 
 import numpy as np
 import pytest
+from units_check import assert_units_declared
 
 from sloshtray.errors import InputError
 from sloshtray.identification.fit.cache import cache_key
@@ -39,6 +40,7 @@ def test_identify_writes_the_model_the_plots_and_prints_the_table(tmp_path, caps
     record = model.identification
     assert {"grid", "objective", "normalised_singular_values", "relative_errors"} <= set(record)
     assert model.container["name"] == "cylinder"
+    assert assert_units_declared(out)["s"] == ["kg", "kg m", "kg m^2"]  # each transfer scale
     for png in (plot, tmp_path / "tf-regions.png"):
         assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert not list(tmp_path.glob(".*part*"))

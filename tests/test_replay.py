@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from figure_checks import assert_titled_and_labelled
 from scipy.spatial.transform import Rotation
+from units_check import assert_units_declared
 
 import sloshtray as st
 from sloshtray.errors import InputError
@@ -197,11 +198,12 @@ def test_batch_over_the_shipped_folder(tmp_path, model):
     )
     assert status == 0
     document = json.loads(out.read_text())
+    assert assert_units_declared(out)["peak_measured_mm"] == "mm"
     assert document["model"]["source"] == "identified"
     assert len(document["traces"]) == 6 and len(document["summary"]) == 6
     for record in document["traces"]:
-        analytic = record["sensitivity"]["analytic model"]["peak_predicted"]
-        assert analytic == pytest.approx(record["peak_predicted"], rel=0.1)
+        analytic = record["sensitivity"]["analytic model"]["peak_predicted_mm"]
+        assert analytic == pytest.approx(record["peak_predicted_mm"], rel=0.1)
         assert record["shift"] is not None
     assert "| TRD |" in table.read_text()
     assert len(list(plots.glob("*.png"))) == 7

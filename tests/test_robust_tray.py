@@ -14,6 +14,7 @@ from figure_checks import assert_titled_and_labelled
 from scipy.integrate import quad
 from scipy.special import jnp_zeros
 from scipy.stats import beta
+from units_check import assert_units_declared
 
 from sloshtray.control.fill_error import refilled
 from sloshtray.control.planner import plan_maneuver
@@ -154,6 +155,7 @@ def test_robustness_command_reidentifies_at_other_fills(tmp_path, capsys):
     args += ["-0.01,0,0.01", "--method", "tray,tray-robust", "--damping", "0", "--json", str(out)]
     assert cli.main(args) == 0
     record = json.loads(out.read_text())
+    assert assert_units_declared(out)["fill_errors_mm"] == "mm"
     # The re-identified first frequency against the cylinder's ω² = g k tanh(k h), k = j'_11 / R.
     k = jnp_zeros(1, 1)[0] / 0.04
     exact = [np.sqrt(np.tanh(k * (0.02 + d)) / np.tanh(k * 0.02)) - 1 for d in (-5e-4, 0, 5e-4)]

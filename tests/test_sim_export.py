@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from units_check import assert_units_declared
 
 from sloshtray.control.planner import plan_maneuver
 from sloshtray.errors import InputError
@@ -49,6 +50,7 @@ def test_round_trip_reproduces_joints_and_slosh(episode_and_plan, tmp_path: Path
     for suffix in (".csv", ".json"):
         limits = write_export(tmp_path / f"move{suffix}", export, UR3E)
         back = read_export(tmp_path / f"move{suffix}")
+        assert_units_declared(tmp_path / f"move{suffix}")
         t, q, qd = episode_samples(back)
         assert np.abs(q - joints.q).max() < 1e-9 and np.abs(qd - joints.qd).max() < 1e-9
         np.testing.assert_allclose(t, joints.t, atol=1e-9)

@@ -10,6 +10,7 @@ import json
 
 import numpy as np
 import pytest
+from units_check import assert_units_declared
 
 from sloshtray.control.planner import fastest_duration, plan_maneuver
 from sloshtray.identification.analytic import cylinder_model
@@ -119,6 +120,7 @@ def test_plan_fastest_prints_the_bounding_joint(tmp_path, capsys, fastest):
     record = json.loads(summary.read_text())
     assert record["duration"] == pytest.approx(fastest["upright"], abs=2e-3)
     assert record["fastest_bound"]["name"] == "speed of shoulder_pan_joint"
+    assert assert_units_declared(summary)["value"]["speed of *"] == "rad/s"
 
 
 def test_no_robot_limits_keeps_the_plan_only_fastest(martini, tmp_path, capsys, fastest):

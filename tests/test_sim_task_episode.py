@@ -16,6 +16,7 @@ import json
 import numpy as np
 import pytest
 import rerun as rr
+from units_check import assert_units_declared
 
 from sloshtray.control.task.spatial_plan import plan_task
 from sloshtray.control.task.task import task_from_mapping
@@ -34,6 +35,7 @@ def run(tmp_path_factory):
     folder = tmp_path_factory.mktemp("task_episode")
     rrd, record = folder / "task.rrd", folder / "task.json"
     status = main(["episode", "martini", *TASK, "--rrd", str(rrd), "--json", str(record)])
+    assert_units_declared(record)
     series: dict[str, tuple[list, list]] = collections.defaultdict(lambda: ([], []))
     static: dict[str, dict] = {}
     for chunk in rr.chunk.RrdReader(rrd).stream():

@@ -8,6 +8,7 @@ import time
 
 import numpy as np
 import pytest
+from units_check import assert_units_declared
 
 import sloshtray as st
 from sloshtray.control.planner import plan_maneuver
@@ -26,6 +27,7 @@ from sloshtray.sim.sweep.grid import parse_number_list, sweep_points
 from sloshtray.sim.sweep.point import SweepOptions, open_sweep_store, sweep_columns
 from sloshtray.sim.sweep.runner import run_sweep
 from sloshtray.sim.sweep.store import read_rows
+from sloshtray.units import unit_of
 
 MASSES, DURATIONS = [0.1, 0.3, 1.0], [1.2, 1.6, 2.0]
 
@@ -177,6 +179,7 @@ def test_sim_sweep_records_the_episode_metrics(model, tmp_path):
     run_grid(model, tmp_path / "s.csv", options=options, points=points, workers=2)
     rows = read_rows(tmp_path / "s.csv")
     assert len(rows) == 4 and all(r["error"] == "" for r in rows)
+    assert assert_units_declared(tmp_path / "s.csv")["sim_max_tracking_error_mm"] == "mm"
     for row in rows:
         assert float(row["sim_max_joint_speed_ratio"]) < 1
         assert float(row["sim_max_tracking_error_mm"]) < 1
@@ -210,7 +213,7 @@ def test_the_result_reads_the_file_back_and_draws_titled_heat_maps(model, tmp_pa
     assert result.to_record() == read_rows(tmp_path / "s.csv") and len(result) == 6
     mass, length = result.column("tray_mass"), result.column("tray_length")
     np.testing.assert_array_equal(np.isnan(length), mass == 1e-5)  # no tray length: the error
-    assert np.array_equal(result.failed, mass == 1e-5) and result.units["tray_mass"] == "kg"
+    assert np.array_equal(result.failed, mass == 1e-5) and result.unit("tray_mass") == "kg"
     fig = sweep_figure(result)
     assert_titled_and_labelled(fig, "Sweep: method tray, distance 0.45 m")
     assert [ax.get_title() for ax in fig.axes[:3]] == [
@@ -259,7 +262,7 @@ def test_the_file_is_headed_by_its_schema_and_a_resume_refuses_another(model, tm
     lines = out.read_text().splitlines()
     head = read_csv_header(lines)
     assert (head["schema"], head["sloshtray_version"]) == ("sloshtray.sweep/1", st.__version__)
-    assert head["units"]["*_mm"] == "mm"
+    assert head["units"]["*_mm"] == "mm" and unit_of("max_pitch", head["units"]) == "rad"
     assert lines[3].startswith("tray_mass,duration,")  # the column names after the 3 header lines
     old = tmp_path / "old.csv"  # as written before the header lines
     old.write_text("\n".join(lines[3:]) + "\n")
@@ -295,6 +298,7 @@ def test_a_task_sweep_plans_the_task_and_resumes_on_the_same_task(model, tmp_pat
     assert main([*base, "--duration", "1.0,1.2,1.4", "--out", str(out)]) == 0
     assert "3 points: 1 computed, 2 already" in capsys.readouterr().err
     rows = {r["duration"]: r for r in read_rows(out)}
+    assert assert_units_declared(out)["max_deviation_mm"] == "mm"
     plan = plan_task(model, load_task(str(task)), duration=1.2).summary
     assert float(rows["1.2"]["residual_rad_3"]) == plan["residual_rad"][2]
     assert float(rows["1.2"]["max_deviation_mm"]) == plan["max_deviation_mm"]

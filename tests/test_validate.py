@@ -11,6 +11,7 @@ import json
 import numpy as np
 import pytest
 from harmonic_ramp import ramped_sine, steady_amplitude
+from units_check import assert_units_declared
 
 from sloshtray.control.pendulum_reactions import pendulum_reactions, static_torque_coefficient
 from sloshtray.control.planner import plan_maneuver
@@ -141,6 +142,7 @@ def test_validate_command_writes_json_plot_and_snapshots(tmp_path, analytic_cyli
     argv += ["--plot", str(out["v.png"]), "--snapshots", str(out["s.png"])]
     assert main(argv) == 0
     metrics = json.loads(out["v.json"].read_text())
+    assert assert_units_declared(out["v.json"])["max_torque_nm"] == "N m"
     assert metrics["duration"] == 1.2 and metrics["method"] == "tray"
     assert metrics["force_nrmse"] < 2e-3
     for key in ("torque_nrmse", "peak_elevation_mm", "residual_elevation_mm"):

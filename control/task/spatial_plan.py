@@ -105,9 +105,8 @@ class SpatialTrajectory:
         table = np.column_stack(
             [self.t, self.origin[0], self.tilt[0], self.yaw, self.angles.reshape(self.t.size, -1)]
         )
-        units = {"t": "s", "x_O, y_O, z_O": "m", "phi_x, phi_y, yaw, phi_i_x, phi_i_y": "rad"}
         with atomic_output(path) as handle:
-            handle.write(csv_header("sloshtray.task-trajectory/1", {"units": units}))
+            handle.write(csv_header("sloshtray.task-trajectory/1", {}, header))
             np.savetxt(
                 handle, table, delimiter=",", header=",".join(header), comments="", fmt="%.12g"
             )

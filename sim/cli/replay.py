@@ -27,7 +27,7 @@ NAME = "replay"
 HELP = (
     "replay measured robot trajectories through the pendulum model and compare the sloshing height"
 )
-SCHEMA = "sloshtray.replay/1"
+SCHEMA = "sloshtray.replay/2"  # 2: the heights in mm, named _mm
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

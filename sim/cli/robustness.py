@@ -185,8 +185,8 @@ def _csv_text(record: dict[str, Any]) -> str:
     """One row per (kind, error, method, damping)."""
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
-    units = {"error": "relative (kind frequency) or mm (kind fill_mm)", "residual": "mm"}
-    out.write(csv_header("sloshtray.robustness-table/1", {"units": units}))
+    numeric = ["error", "damping", "residual_elevation_mm"]
+    out.write(csv_header("sloshtray.robustness-table/1", {}, numeric))
     writer.writerow(["kind", "error", "method", "damping", "residual_elevation_mm"])
     for method, entry in record["methods"].items():
         for kind, errors in (

@@ -19,7 +19,7 @@ from sloshtray.sim.replay.drive import Replay, container_size, replay
 from sloshtray.sim.replay.measured_trace import MeasuredTrace
 from sloshtray.sim.replay.result import ReplayResult, TraceReplay
 from sloshtray.sim.replay.stokes_damping import mikishev_dorozhkin_damping, stokes_damping
-from sloshtray.sim.replay.trace_comparison import TraceComparison, compare
+from sloshtray.sim.replay.trace_comparison import TraceComparison, compare, in_mm
 
 ABOVE_SURFACE = 0.08  # [m] the alternative tracked point above the free surface (sensitivity)
 
@@ -125,10 +125,12 @@ def run_trace(setup: Setup, trace: MeasuredTrace) -> TraceReplay:
     sensitivity = {}
     for label, (model, height, z, exact) in variants.items():
         _, alternative = once(model, height, z, exact)
-        sensitivity[label] = {
-            key: getattr(alternative, key)
-            for key in ("peak_predicted", "nrmse_motion", "nrmse_decay", "shift")
-        }
+        sensitivity[label] = in_mm(
+            {
+                key: getattr(alternative, key)
+                for key in ("peak_predicted", "nrmse_motion", "nrmse_decay", "shift")
+            }
+        )
     return TraceReplay(trace, prediction, comparison, sensitivity)
 
 

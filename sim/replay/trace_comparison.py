@@ -54,8 +54,28 @@ class TraceComparison:
     decay_window: float | None = None
 
     def record(self) -> dict[str, Any]:
-        """A flat JSON-ready dict."""
-        return asdict(self)
+        """A flat JSON-ready dict, as ``replay --json`` writes it: the heights in mm (named so)."""
+        return in_mm(asdict(self))
+
+
+HEIGHTS = (
+    "peak_predicted",
+    "residual_predicted",
+    "peak_measured",
+    "decay_amplitude_measured",
+    "decay_amplitude_predicted",
+)
+"""The fields that are wall heights [m]; the JSON gives them in mm, as every file gives elevations."""
+
+
+def in_mm(fields: dict[str, Any]) -> dict[str, Any]:
+    """``fields`` with each height of :data:`HEIGHTS` [m] renamed ``<name>_mm`` and in mm."""
+    return {
+        f"{key}_mm" if key in HEIGHTS else key: value * 1e3
+        if key in HEIGHTS and value is not None
+        else value
+        for key, value in fields.items()
+    }
 
 
 def motion_type(stem: str) -> str:
@@ -130,7 +150,7 @@ def measured_figures(
         if free.any()
         else None
     )
-    fields = base.record()
+    fields = asdict(base)
     fields.update(
         shift=s,
         coarse_shift=alignment.coarse_shift,

@@ -149,7 +149,6 @@ def _header(export: JointExport, limits: dict[str, float]) -> dict[str, Any]:
         "robot": export.robot_name,
         "frame": "robot base (MuJoCo world)",
         "joints": list(export.joints),
-        "units": {"time": "s", "position": "rad", "velocity": "rad/s", "acceleration": "rad/s^2"},
         "sample_period_s": export.sample_period,
         "approach_end_s": export.approach_seconds,
         "approach_note": "the move from home to the start pose is not slosh-free: run it without the "
@@ -161,12 +160,12 @@ def _header(export: JointExport, limits: dict[str, float]) -> dict[str, Any]:
 
 def csv_text(export: JointExport, limits: dict[str, float]) -> str:
     """CSV: '# key: value' header lines (JSON values), then t_s and q/qd/qdd per joint."""
-    buffer = io.StringIO()
-    buffer.write(csv_header(SCHEMA, _header(export, limits)))
-    writer = csv.writer(buffer, lineterminator="\n")
     columns = ["t_s"]
     for kind, unit in (("q", "rad"), ("qd", "rad_s"), ("qdd", "rad_s2")):
         columns += [f"{kind}_{name}_{unit}" for name in export.joints]
+    buffer = io.StringIO()
+    buffer.write(csv_header(SCHEMA, _header(export, limits), columns))
+    writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(columns)
     for row in np.column_stack([export.t, export.q, export.qd, export.qdd]):
         writer.writerow([repr(float(v)) for v in row])

@@ -57,8 +57,14 @@ class SweepResult:
 
     @property
     def units(self) -> dict[str, str]:
-        """Unit of each column (pattern -> unit) as the file states it."""
+        """The file's ``units`` (pattern -> unit; :mod:`sloshtray.units`)."""
         return dict(self.header.get("units", {}))
+
+    def unit(self, name: str) -> str | None:
+        """The unit of column ``name`` as the file states it (None in a file without units)."""
+        from sloshtray.units import unit_of
+
+        return unit_of(name, self.units)
 
     @property
     def failed(self) -> np.ndarray:

@@ -24,15 +24,8 @@ from sloshtray.files import csv_header, read_csv_header
 from sloshtray.sim.sweep.grid import INPUT_COLUMNS, SweepPoint, format_value
 
 SCHEMA = "sloshtray.sweep/1"
-UNITS = {
-    "tray_mass": "kg",
-    "duration": "s",
-    "distance, pivot_height, tray_length": "m",
-    "max_acceleration": "m/s^2",
-    "max_pitch, *_rad_i": "rad",
-    "*_mm": "mm",
-    "*_mrad": "mrad",
-}
+TEXT_COLUMNS = frozenset({"method", "model", "robot", "task", "sim_feasible", "error"})
+"""The columns that hold text, not numbers (the others' units head the file)."""
 
 
 class SweepStore:
@@ -139,7 +132,8 @@ class SweepStore:
             raise ValueError(f"row has columns the header does not: {sorted(unknown)}")
         if self._header_due:  # written with the first row, so a failed start leaves no file
             names = self._format_row(dict(zip(self.columns, self.columns, strict=True)))
-            self._write_text(csv_header(SCHEMA, {"units": UNITS}) + names, "w")
+            numeric = [c for c in self.columns if c not in TEXT_COLUMNS]
+            self._write_text(csv_header(SCHEMA, {}, numeric) + names, "w")
             self._header_due = False
         self._write_text(self._format_row(row), "a")
         self._done.add("|".join(format_value(row[c]) for c in INPUT_COLUMNS))
