@@ -86,7 +86,8 @@ def test_command_succeeds_and_writes_the_flat_record(run):
     ):
         assert key in record, key
     assert (record["method"], record["distance"], record["duration"]) == ("tray", 0.45, 1.6)
-    assert all(not isinstance(v, dict) for v in record.values())
+    assert all(not isinstance(v, dict) for k, v in record.items() if k != "units")  # flat metrics
+    assert record["units"]["*_mm"] == "mm"  # the head states their units
     assert not list(rrd.parent.glob("*.part*")), "a temporary file was left behind"
 
 
