@@ -274,11 +274,14 @@ def inverse_dynamics(
     forces = np.empty((distinct.size, 2, m.nv))
     flags = m.opt.disableflags
     m.opt.disableflags = flags | _INVERSE_DYNAMICS_OFF
+    # MjData's arrays as views, bound once (each attribute access builds a new array).
+    q_in, v_in, a_in = data.qpos, data.qvel, data.qacc
+    inverse, gravcomp = data.qfrc_inverse, data.qfrc_gravcomp
     try:
         for row, k in enumerate(distinct):
-            data.qpos, data.qvel, data.qacc = qpos[k], qvel[k], qacc[k]
+            q_in[:], v_in[:], a_in[:] = qpos[k], qvel[k], qacc[k]
             mujoco.mj_inverse(m, data)
-            forces[row, 0], forces[row, 1] = data.qfrc_inverse, data.qfrc_gravcomp
+            forces[row, 0], forces[row, 1] = inverse, gravcomp
     finally:
         m.opt.disableflags = flags
     # A repeated sample takes the last distinct sample's torques.
