@@ -188,11 +188,12 @@ def _shapes_at(model: mujoco.MjModel, geoms: list[int], qpos: np.ndarray) -> dic
     data = mujoco.MjData(model)
     positions = np.empty((len(geoms), 3, qpos.shape[0]))
     rotations = np.empty((len(geoms), 9, qpos.shape[0]))
+    state, xpos, xmat = data.qpos, data.geom_xpos, data.geom_xmat  # views, bound once
     for k, row in enumerate(qpos):
-        data.qpos[:] = row
+        state[:] = row
         mujoco.mj_kinematics(model, data)
-        positions[:, :, k] = data.geom_xpos[geoms]
-        rotations[:, :, k] = data.geom_xmat[geoms]
+        positions[:, :, k] = xpos[geoms]
+        rotations[:, :, k] = xmat[geoms]
     return {
         g: _shape(model, g, positions[i], rotations[i].reshape(3, 3, -1))
         for i, g in enumerate(geoms)

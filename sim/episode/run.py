@@ -324,7 +324,13 @@ def _settle(scene: Scene, q_start: np.ndarray, hold_torque: np.ndarray) -> None:
     critical = damping_coefficients(part.model, [SETTLE_DAMPING_RATIO] * part.model.n_pendulums)
     hinges.damping = np.concatenate([critical, critical])
     seconds = max(SETTLE_MIN_SECONDS, SETTLE_PERIODS / float(part.model.natural_frequencies.min()))
-    mujoco.mj_step(physics.model.ptr, physics.data.ptr, round(seconds / physics.timestep()))
+    m = physics.model.ptr
+    flags = m.opt.disableflags
+    m.opt.disableflags = flags | mujoco.mjtDisableBit.mjDSBL_SENSOR  # nothing reads them here
+    try:
+        mujoco.mj_step(m, physics.data.ptr, round(seconds / physics.timestep()))
+    finally:
+        m.opt.disableflags = flags
     hinges.damping = damping
     physics.data.time = 0.0
     mujoco.mj_forward(physics.model.ptr, physics.data.ptr)

@@ -5,7 +5,7 @@ Task: the user's main job, the Martini glass on the paper's maneuver (tray, 0.45
 first-mode periods of hold), control at 500 Hz, physics at 1 kHz, warm identification cache, in
 process. Stages: plan, build (glass part, scene and IK model; cached by content after the first
 episode), IK (mink at knots and a checked spline), feed-forward (inverse dynamics at every control
-sample), physics (settling + the rollout + body poses for the 3-D view), metrics (with the servo
+sample), physics (settling + the rollout + the arm's contact check + body poses for the 3-D view), metrics (with the servo
 reference's tool pose checked at every physics step), recording (rerun logging and writing the .rrd). Figures are the best of a few runs (least disturbed by the machine).
 The old path (issue 15's baseline) is timed in the same run: mink at every sample
 (``track_tool_trajectory``) and the models built afresh for every episode.
