@@ -17,8 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from sloshtray.control.slosh_measures import nrmse as relative_rms_error
-from sloshtray.control.slosh_measures import peak_and_residual
+from sloshtray.control.slosh_measures import nrmse, peak_and_residual
 from sloshtray.sim.replay.drive import Replay
 from sloshtray.sim.replay.measured_trace import MeasuredTrace
 from sloshtray.sim.replay.stokes_damping import DecayFit, fit_decay
@@ -84,11 +83,13 @@ def motion_type(stem: str) -> str:
     return match.group(1) if match else stem
 
 
-def nrmse(predicted: np.ndarray, measured: np.ndarray) -> float | None:
-    """RMS(predicted − measured) / RMS(measured); None for an empty or all-zero window."""
+def window_nrmse(measured: np.ndarray, predicted: np.ndarray) -> float | None:
+    """RMS(predicted − measured) / RMS(measured) over a window, as
+    :func:`~sloshtray.control.slosh_measures.nrmse` (same argument order); None for an empty or
+    all-zero window."""
     if measured.size == 0 or not np.any(measured):
         return None
-    return relative_rms_error(measured, predicted)
+    return nrmse(measured, predicted)
 
 
 def predicted_decay(prediction: Replay, start: float, end: float, omega: float) -> DecayFit | None:
@@ -156,8 +157,8 @@ def measured_figures(
         coarse_shift=alignment.coarse_shift,
         alignment_correlation=alignment.correlation,
         peak_measured=float(hm[motion].max()) if motion.any() else None,
-        nrmse_motion=nrmse(hp[motion], hm[motion]),
-        nrmse_decay=nrmse(hp[decay], hm[decay]),
+        nrmse_motion=window_nrmse(hm[motion], hp[motion]),
+        nrmse_decay=window_nrmse(hm[decay], hp[decay]),
         decay_window=float(tm[-1] - (end + s + DECAY_SETTLE)),
     )
     if measured_fit is not None:
