@@ -5,8 +5,10 @@ R_t, the smallest rotation taking e_z to the glass axis a = R e_z (Rodrigues abo
 planner tilts), and a yaw ψ about the glass axis, which an axisymmetric container's liquid does not
 follow. In the tilt frame each horizontal axis is the straight line's linear model (8c), driven by its
 component of the specific force f' = R_tᵀ (Ö + g e_z) and by the tilt frame's angular acceleration
-(about y for the x axis, about −x for the y axis). Used for an episode's traces (MuJoCo's motion) and
-for any sampled trajectory (the AntiSloshing paths with their own timing).
+(about y for the x axis, about −x for the y axis), with the vertical term: the axial f_z' in place
+of g in every restoring term (:mod:`.vertical_check`, as the planner's linear check). Used for an
+episode's traces (MuJoCo's motion) and for any sampled trajectory (the AntiSloshing paths with their
+own timing).
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from sloshtray.control.pendulum_response import pendulum_response
+from sloshtray.control.task.vertical_check import varying_stiffness_response
 from sloshtray.identification.pendulum_model import PendulumModel
 from sloshtray.rotations import tilt_rotations_world_container
 
@@ -79,20 +81,23 @@ def sampled_response(
     force = specific_force(t, positions, rotations, model.g)
     spin = tilt_angular_acceleration(t, rotations)
     pitch_acceleration = (spin[:, 1], -spin[:, 0])
-    responses = [
-        pendulum_response(
-            model,
-            t,
-            force[:, a],
-            pitch_acceleration[a],
-            damping_ratios=damping_ratios,
-            initial=None if initial is None else initial[:, :, a],
-        )
-        for a in range(2)
-    ]
-    angles = np.stack([r[0] for r in responses], axis=-1)
-    rates = np.stack([r[1] for r in responses], axis=-1)
-    return angles, rates, force
+    n = model.n_pendulums
+    zeta = np.zeros(n) if damping_ratios is None else np.asarray(damping_ratios, float).reshape(n)
+    states = np.zeros((t.size, n, 2, 2))  # [φ, φ̇] per pendulum and axis
+    for i, (p, omega) in enumerate(zip(model.pendulums, model.natural_frequencies, strict=True)):
+        for a in range(2):
+            states[:, i, a] = varying_stiffness_response(
+                t,
+                t.size - 1,
+                float(omega),
+                force[:, 2] / model.g,
+                None,
+                (force[:, a] - p.mass_depth * pitch_acceleration[a]) / p.l,
+                None,
+                zeta=float(zeta[i]),
+                initial=None if initial is None else initial[i, :, a],
+            )
+    return states[..., 0], states[..., 1], force
 
 
 def wall_elevation(model: PendulumModel, angles: np.ndarray, force: np.ndarray) -> np.ndarray:

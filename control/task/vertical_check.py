@@ -33,24 +33,33 @@ def varying_stiffness_response(
     end: int,
     omega: float,
     scale: np.ndarray,
-    scale_rate: np.ndarray,
+    scale_rate: np.ndarray | None,
     drive: np.ndarray,
-    drive_rate: np.ndarray,
+    drive_rate: np.ndarray | None,
     guess: np.ndarray | None = None,
+    zeta: float = 0.0,
+    initial: np.ndarray | None = None,
 ) -> np.ndarray:
-    """States [y, ẏ] (T, 2) of ÿ + ω² σ(t) y = u(t) from rest: σ = ``scale`` and u = ``drive``
-    (T,) with their rates over the move t[0..end], then free with σ = 1 after it; ``guess``
-    (end + 1, 2) starts the iteration (default rest)."""
+    """States [y, ẏ] (T, 2) of ÿ + 2ζω ẏ + ω² σ(t) y = u(t) from ``initial`` (default rest):
+    σ = ``scale`` and u = ``drive`` (T,) over t[0..end] (with their rates: the cubic Hermite hold;
+    without: first-order), then free with σ = 1 after it; ``guess`` (end + 1, 2) starts the
+    iteration."""
     move = slice(0, end + 1)
-    scale, scale_rate = scale[move], scale_rate[move]
+    scale = scale[move]
     mean = round(float(scale.mean()), 3)  # any constant is exact; rounded, the steps are cached
     stiffness, shift = omega**2, scale - mean
+    hermite = drive_rate is not None and scale_rate is not None
     states = np.zeros((end + 1, 2)) if guess is None else guess
     for _ in range(MAX_SWEEPS):
-        extra = -stiffness * shift * states[:, 0]
-        extra_rate = -stiffness * (scale_rate * states[:, 0] + shift * states[:, 1])
+        extra = drive[move] - stiffness * shift * states[:, 0]
+        extra_rate = None
+        if hermite:
+            extra_rate = drive_rate[move] - stiffness * (
+                scale_rate[move] * states[:, 0] + shift * states[:, 1]
+            )
+        root = math.sqrt(mean)
         new = oscillator_response(
-            t[move], omega * math.sqrt(mean), drive[move] + extra, drive_rate[move] + extra_rate
+            t[move], omega * root, extra, extra_rate, zeta / root, initial=initial
         )
         change = np.abs(new[:, 0] - states[:, 0]).max()
         states = new
@@ -61,7 +70,7 @@ def varying_stiffness_response(
     if t.size == end + 1:
         return states
     rest = np.zeros(t.size - end)
-    after = oscillator_response(t[end:], omega, rest, rest, initial=states[-1])
+    after = oscillator_response(t[end:], omega, rest, rest, zeta, initial=states[-1])
     return np.vstack([states, after[1:]])
 
 
