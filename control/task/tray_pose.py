@@ -5,7 +5,7 @@ container on the goal) into the container pose (:mod:`.spatial_plan`'s docstring
 the tray's lift, the horizontal acceleration solving Rᵀ(a_h, z̈_O + g) = (F_x, F_y, ·)); with the
 design for the time-varying g (:mod:`.varying_gravity`) it iterates pose, f_z', the pivot
 correction and the shift to their fixed point. Refusals: a tilt beyond the small-angle design, an
-axial specific force changing by more than half of g, a container leaving the path beyond the
+axial specific force changing by more than 90 % of g, a container leaving the path beyond the
 task's tolerance.
 """
 
@@ -29,7 +29,7 @@ _SHIFT_ITERATIONS = 40
 _AXIAL_TOLERANCE = 1e-11  # change of f_z' between iterations, relative to g, at the fixed point
 _MODAL_TOLERANCE = 1e-10  # final modal state relative to the modes' excursion, at the fixed point
 _STOP_TOLERANCE = 1e-10  # end velocity still taken out by the pose, relative to path length / T
-_MAX_AXIAL_CHANGE = 0.5  # |f_z'/g − 1| beyond which the linear design is not sought
+_MAX_AXIAL_CHANGE = 0.9  # |f_z'/g − 1| beyond which the linear design is not sought
 UP = np.array([0.0, 0.0, 1.0])
 
 
