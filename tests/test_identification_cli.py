@@ -46,13 +46,22 @@ def test_identify_writes_the_model_the_plots_and_prints_the_table(tmp_path, caps
     assert not list(tmp_path.glob(".*part*"))
 
 
-def test_the_transfer_function_figures_are_titled_and_name_the_modes():
+def test_the_transfer_function_figures_are_titled_and_name_the_modes(tmp_path):
     from figure_checks import assert_titled_and_labelled
 
     from sloshtray.identification.fit.region_study import region_study
+
+    assert (
+        main(["identify", "cylinder", "--mesh-size", MESH, "--out", str(tmp_path / "params.json")])
+        == 0
+    )
     from sloshtray.identification.fit.transfer_plot import region_figure, transfer_figure
 
     result = identify("cylinder", mesh_size=float(MESH))  # the command's, cached
+    written = json.loads((tmp_path / "params.json").read_text())
+    assert result.to_record() == {
+        k: v for k, v in written.items() if k not in ("sloshtray_version", "units")
+    }
     fig = transfer_figure(result)
     assert_titled_and_labelled(fig, "Transfer functions of cylinder: FE and 3-pendulum model")
     marks = [text.get_text() for text in fig.axes[0].texts]

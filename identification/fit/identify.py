@@ -118,6 +118,12 @@ class IdentificationResult:
         """L_P of the pitch point B used for the FE data and the comparison [m]."""
         return self.fe.fit.pivot_height
 
+    def to_record(self) -> dict[str, Any]:
+        """The model JSON of ``sloshtray identify --out`` (the model and its identification record)."""
+        from sloshtray.identification.model_json import model_to_dict
+
+        return model_to_dict(self.model)
+
     def plot(self, path: str | os.PathLike[str]) -> None:
         """The figure of ``sloshtray identify --plot``: the FE's transfer functions (points) and the
         model's (lines), like the paper's Fig. 8."""
