@@ -15,6 +15,7 @@ from scipy.interpolate import CubicHermiteSpline, CubicSpline
 
 from sloshtray.control.task.spatial_plan import plan_task
 from sloshtray.control.task.task import load_task, task_from_mapping
+from sloshtray.errors import InputError
 from sloshtray.identification.analytic import cylinder_model
 
 RATE = 300.0  # [Hz]
@@ -75,3 +76,12 @@ def test_a_lift_and_sway_task_rests_the_designed_modes(model):
     constant_g = plan_task(model, task, sample_rate=RATE, varying_g=False).summary
     assert plan["max_vertical_acceleration"] > 1.4
     assert max(plan["residual_rad"][:2]) < 1e-8 < 1e-3 < max(constant_g["residual_rad"][:2])
+
+
+def test_an_axial_force_that_swings_by_more_than_90_percent_of_g_is_refused(model):
+    """0.2 m up in 0.4 s: f_z' would swing by 193 % of g, beyond the linear design (near free fall)."""
+    task = task_from_mapping(
+        {"start": [0.0, 0.3, 0.15], "goal": [0.02, 0.3, 0.35], "duration": 0.4}
+    )
+    with pytest.raises(InputError, match="axial specific force would change by 193% of g"):
+        plan_task(model, task, sample_rate=RATE)
