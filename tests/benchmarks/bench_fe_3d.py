@@ -1,7 +1,7 @@
 """Benchmark of the 3-D FE model's accuracy and cost: cylinders against Bessel, the Martini glass
 against its axisymmetric model, per mesh; the earlier uniform default mesh for the ratio.
 
-Run: python tests/benchmarks/bench_fe_3d.py [--fine]   (not collected by pytest)
+Run: python tests/benchmarks/bench_fe_3d.py [--fine] [--only MESH ...]   (not collected by pytest)
 
 Each case runs in a fresh process (its peak memory is its own): mesh, assembly and the lowest modes
 (``model_modes``: the dense condensation or, on large free surfaces, sparse shift-invert Lanczos).
@@ -25,9 +25,11 @@ from sloshtray.identification.fe.sloshing_modes import model_modes
 from sloshtray.identification.fe.volume import VolumeDiscretisation
 from sloshtray.identification.geometry.container import Container, load_container
 from sloshtray.identification.geometry.meshing import characteristic_length, volume_mesh
+from sloshtray.sizes import memory_limit
 
 CYLINDERS = [(0.040, 0.050), (0.025, 0.040), (0.050, 0.150)]  # (R, h) [m]
 EARLIER_FRACTION = 0.073  # the earlier default: uniform, 0.073 x the characteristic length
+FINE_MEMORY_LIMIT = 8e9  # [bytes]
 
 
 def cylinder(directory: Path, radius: float, depth: float) -> Container:
@@ -57,16 +59,23 @@ def run_case(container: Container, mesh: str, reference: np.ndarray, queue) -> N
     """Mesh, assemble and solve one case; put (errors, seconds, CPU seconds, peak MB, DOFs, surface
     DOFs)."""
     start, cpu_start = time.perf_counter(), cpu_seconds()
-    if mesh == "earlier":
-        size = EARLIER_FRACTION * characteristic_length(container)
-        tets = volume_mesh(container, size, half=True, grading=0.0)
-        fe = FEModel(VolumeDiscretisation.of_mesh(tets, half=True), kind="3d", half=True)
-    else:
-        fe = build_fe_model(container, "3d", None if mesh == "default" else float(mesh))
+    # the mesher's memory estimate counts the dense surface map, which the sparse route of large
+    # surfaces never forms: allow the fine meshes past the default 4 GB (the peak is measured)
+    with memory_limit(FINE_MEMORY_LIMIT):
+        fe = _build(container, mesh)
     errors = excited_frequencies(fe) / reference - 1
     seconds, cpu = time.perf_counter() - start, cpu_seconds() - cpu_start
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e3
     queue.put((errors, seconds, cpu, peak, fe.n_dofs, fe.surface_dofs.size))
+
+
+def _build(container: Container, mesh: str) -> FEModel:
+    """The FE model of one case: the earlier uniform default, the default or a size [m]."""
+    if mesh == "earlier":
+        size = EARLIER_FRACTION * characteristic_length(container)
+        tets = volume_mesh(container, size, half=True, grading=0.0)
+        return FEModel(VolumeDiscretisation.of_mesh(tets, half=True), kind="3d", half=True)
+    return build_fe_model(container, "3d", None if mesh == "default" else float(mesh))
 
 
 def measure(container: Container, mesh: str, reference: np.ndarray) -> tuple:
@@ -83,8 +92,9 @@ def measure(container: Container, mesh: str, reference: np.ndarray) -> tuple:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--fine", action="store_true", help="also 2 mm meshes (minutes)")
+    parser.add_argument("--only", nargs="*", help="these meshes alone (earlier, default or a size)")
     args = parser.parse_args()
-    meshes = ["earlier", "default", *(["0.002"] if args.fine else [])]
+    meshes = args.only or ["earlier", "default", *(["0.002"] if args.fine else [])]
     print(
         f"{'case':16s} {'mesh':8s} {'DOFs':>7s} {'surface':>7s} {'errors of f1, f2, f3':>30s}"
         f" {'time':>8s} {'CPU':>8s} {'peak':>8s} {'time ratio':>10s}"
