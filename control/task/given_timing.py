@@ -39,6 +39,17 @@ def _jet(values: np.ndarray, step: float) -> np.ndarray:
     return np.stack(jet)
 
 
+def moving_span(positions: np.ndarray, rotations: np.ndarray) -> tuple[int, int]:
+    """First and last sample of the motion of sampled poses (T, 3), (T, 3, 3): rest is a sample
+    equal to the one before (first == last: the poses stand still)."""
+    change = np.linalg.norm(np.diff(positions, axis=0), axis=1)
+    change += np.linalg.norm(np.diff(rotations, axis=0).reshape(len(positions) - 1, -1), axis=1)
+    moving = np.flatnonzero(change > 0)
+    if moving.size == 0:
+        return 0, 0
+    return int(moving[0]), int(moving[-1]) + 1
+
+
 def given_timing_plan(
     model: PendulumModel,
     t: npt.ArrayLike,

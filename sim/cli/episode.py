@@ -39,6 +39,7 @@ if TYPE_CHECKING:  # the declarations stay light: MuJoCo, mink and rerun load wh
 
     from sloshtray.control.planner import Plan
     from sloshtray.control.task.spatial_plan import SpatialPlan
+    from sloshtray.control.task.task import Task
     from sloshtray.identification.geometry.container import Container
     from sloshtray.identification.pendulum_model import PendulumModel
     from sloshtray.sim.robot.description import RobotDescription
@@ -79,6 +80,12 @@ def add_task_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--wall-thickness", type=float, default=defaults.WALL_THICKNESS)
     task_options.add_task_arguments(parser, with_start=False)
     add_fastest_limits(parser, "a task of 'fastest = true'")
+    parser.add_argument(
+        "--trajectory",
+        metavar="CSV",
+        help="drive this container trajectory with its own timing instead of a plan "
+        "(t_s,x_m,y_m,z_m,qx,qy,qz,qw, as replay reads; from --start)",
+    )
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -159,6 +166,8 @@ def prepare_task(
         )
     container = container_of(model, args.model, "the episode needs for the glass")
     require_axisymmetric(container, "The episode needs")
+    if args.trajectory is not None:
+        return model, container, None, given_trajectory(args, robot, model, task)
     if task is not None:
         if args.direction is not None:
             raise InputError("--direction is for the straight line; a task gives its own path.")
@@ -198,6 +207,23 @@ def prepare_task(
     return model, container, placement, plan
 
 
+def given_trajectory(
+    args: argparse.Namespace, robot: RobotDescription, model: PendulumModel, task: Task | None
+) -> SpatialPlan:
+    """--trajectory: the file's motion with its own timing from --start (default: the robot's task
+    start); it gives its own path and timing, so no task, --duration or --direction with it."""
+    from sloshtray.sim.episode.given_trajectory import trajectory_plan
+    from sloshtray.sim.robot.workspace import TaskPlacement
+
+    if task is not None or args.duration is not None or args.direction is not None:
+        raise InputError(
+            "--trajectory gives its own path and timing; leave out --task, --goal, --path, "
+            "--duration and --direction."
+        )
+    start = TaskPlacement.from_options(args.start, robot=robot).start
+    return trajectory_plan(model, args.trajectory, start, hold=args.hold)
+
+
 def write_joint_files(
     args: argparse.Namespace,
     robot: RobotDescription,
@@ -235,7 +261,7 @@ def run(args: argparse.Namespace) -> int:
             "--joints-out": args.joints_out,
             "--urscript": args.urscript,
         },
-        {"MODEL": args.model},
+        {"MODEL": args.model, "--trajectory": args.trajectory},
     )
     live = live_from_arguments(args)
     started = time.perf_counter()

@@ -32,7 +32,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from sloshtray.control.slosh_measures import first_mode_period, peak_and_residual
-from sloshtray.control.task.given_timing import given_timing_plan
+from sloshtray.control.task.given_timing import given_timing_plan, moving_span
 from sloshtray.control.task.path import fitted_to_samples
 from sloshtray.control.task.sampled_motion import sampled_response, tilt_frames, wall_elevation
 from sloshtray.control.task.spatial_plan import SpatialPlan, plan_task
@@ -42,6 +42,7 @@ from sloshtray.errors import InputError
 from sloshtray.identification.model_source import container_of, load_model
 from sloshtray.identification.pendulum_model import PendulumModel
 from sloshtray.resources import asset_path
+from sloshtray.sim.replay.measured_trace import read_trajectory
 
 TRACES = asset_path("data", "antisloshing", "traces")
 CENTRE = np.array([0.30, 0.05, 0.14])  # [m] the paths' bounding-box centre, UR3e base frame
@@ -51,18 +52,10 @@ BARS = (1 / 20, 1 / 5)  # ours against theirs: residual, peak
 MODEL = "cylinder49"
 
 
-def read_trajectory(path: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def read_poses(path: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """t (T,) [s], positions (T, 3) [m], rotations (T, 3, 3) of an upstream trajectory file."""
-    table = np.loadtxt(path, delimiter=",", skiprows=1)
-    return table[:, 0], table[:, 1:4], Rotation.from_quat(table[:, 4:8]).as_matrix()
-
-
-def motion_window(t: np.ndarray, positions: np.ndarray, rotations: np.ndarray) -> tuple[int, int]:
-    """First and last sample of the motion (positions or orientation change beyond 1e-9)."""
-    change = np.linalg.norm(np.diff(positions, axis=0), axis=1)
-    change += np.linalg.norm(np.diff(rotations, axis=0).reshape(len(t) - 1, -1), axis=1)
-    moving = np.flatnonzero(change > 1e-9)
-    return int(moving[0]), int(moving[-1]) + 1
+    t, positions, quaternions = read_trajectory(path)
+    return t, positions, Rotation.from_quat(quaternions).as_matrix()
 
 
 def elevation_figures(model, t, positions, rotations, duration) -> tuple[float, float]:
@@ -84,8 +77,8 @@ def plans(
     upright on our time law, of one path scaled by ``scale`` and centred on CENTRE; ours on the
     polynomial time law (29), or on the cruise law with speed ramps of ``ramp`` x T; ours designed
     for the time-varying g (default) or, ``varying_g=False``, for constant g."""
-    t, positions, rotations = read_trajectory(TRACES / f"{stem}_trajectory.csv")
-    first, last = motion_window(t, positions, rotations)
+    t, positions, rotations = read_poses(TRACES / f"{stem}_trajectory.csv")
+    first, last = moving_span(positions, rotations)
     hold = RESIDUAL_PERIODS * first_mode_period(model) + 0.2
     dt = float(t[1] - t[0])
     keep = slice(first, last + 1)
