@@ -66,27 +66,20 @@ def elevation_figures(model, t, positions, rotations, duration) -> tuple[float, 
     return 1e3 * float(peak), 1e3 * float(residual)
 
 
-def plans(
-    model: PendulumModel,
-    stem: str,
-    scale: float,
-    ramp: float | None = None,
-    varying_g: bool = True,
-) -> tuple[SpatialPlan, SpatialPlan, SpatialPlan]:
-    """Theirs (the upstream timing, as given), ours (the tray's re-timing in the same duration) and
-    upright on our time law, of one path scaled by ``scale`` and centred on CENTRE; ours on the
-    polynomial time law (29), or on the cruise law with speed ramps of ``ramp`` x T; ours designed
-    for the time-varying g (default) or, ``varying_g=False``, for constant g."""
+def upstream(
+    model: PendulumModel, stem: str, scale: float, ramp: float | None = None
+) -> tuple[SpatialPlan, Task]:
+    """Theirs (the upstream timing, as given) of one path scaled by ``scale`` and centred on CENTRE,
+    and the task of its geometry in the same duration (on the cruise law of ``ramp`` x T ramps)."""
     t, positions, rotations = read_poses(TRACES / f"{stem}_trajectory.csv")
     first, last = moving_span(positions, rotations)
-    hold = RESIDUAL_PERIODS * first_mode_period(model) + 0.2
     dt = float(t[1] - t[0])
     keep = slice(first, last + 1)
     scaled = scale * (positions[keep] - positions[first])
     placed = scaled + CENTRE - 0.5 * (scaled.min(axis=0) + scaled.max(axis=0))
     tilt, _ = tilt_frames(rotations[keep])  # the yaw left out (module docstring)
     theirs = given_timing_plan(
-        model, np.arange(last - first + 1) * dt, placed, tilt, name=stem, hold=hold
+        model, np.arange(last - first + 1) * dt, placed, tilt, name=stem, hold=hold_time(model)
     )
     geometry = fitted_to_samples(placed)
     task = Task(
@@ -101,9 +94,23 @@ def plans(
         TOLERANCE,
         ramp,
     )
-    ours = plan_task(model, task, sample_rate=1.0 / dt, hold=hold, varying_g=varying_g)
-    upright = plan_task(model, task, method="upright", sample_rate=1.0 / dt, hold=hold)
-    return theirs, ours, upright
+    return theirs, task
+
+
+def hold_time(model: PendulumModel) -> float:
+    """[s] after the move: the residual window and a margin."""
+    return RESIDUAL_PERIODS * first_mode_period(model) + 0.2
+
+
+def retimed(
+    model: PendulumModel, task: Task, sample_rate: float, varying_g: bool = True
+) -> tuple[SpatialPlan, SpatialPlan]:
+    """Ours (the tray's re-timing of the task, designed for the time-varying g by default or,
+    ``varying_g=False``, for constant g) and upright on our time law."""
+    hold = hold_time(model)
+    ours = plan_task(model, task, sample_rate=sample_rate, hold=hold, varying_g=varying_g)
+    upright = plan_task(model, task, method="upright", sample_rate=sample_rate, hold=hold)
+    return ours, upright
 
 
 def linear_figures(model: PendulumModel, plan: SpatialPlan) -> tuple[float, float]:
@@ -116,7 +123,8 @@ def linear_figures(model: PendulumModel, plan: SpatialPlan) -> tuple[float, floa
 
 def compare(model, stem: str, scale: float, ramp: float | None = None) -> dict[str, float]:
     """Theirs and ours of one path, linear: duration, peak and residual [mm], our tilt and deviation."""
-    theirs, ours, upright = plans(model, stem, scale, ramp)
+    theirs, task = upstream(model, stem, scale, ramp)
+    ours, upright = retimed(model, task, theirs.sample_rate)
     theirs_figures, ours_figures = linear_figures(model, theirs), linear_figures(model, ours)
     return {
         "upright_residual": linear_figures(model, upright)[1],
@@ -195,22 +203,26 @@ def main() -> None:
     )
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     for stem in stems:
+        theirs, task = upstream(model, stem, args.scale, args.ramp)
+        theirs_linear = linear_figures(model, theirs)
+        theirs_sim = (
+            "-" if args.linear else episode_figures(model, theirs, profile, args.physics_rate)
+        )
         try:
-            theirs, ours, upright = plans(
-                model, stem, args.scale, args.ramp, varying_g=not args.constant_g
-            )
+            ours, upright = retimed(model, task, theirs.sample_rate, not args.constant_g)
         except InputError as error:
-            print(f"| `{stem}` | not re-timed: {error} |", flush=True)
+            print(
+                f"| `{stem}` | {theirs.duration:.2f} | {_pair(theirs_linear)} | not re-timed: "
+                f"{error} | - | {_pair(theirs_sim)} | - | - | - | - | - |",
+                flush=True,
+            )
             continue
-        linear = [linear_figures(model, plan) for plan in (theirs, ours)]
-        if args.linear:
-            sim = ["-", "-"]
-        else:
-            sim = [episode_figures(model, p, profile, args.physics_rate) for p in (theirs, ours)]
+        ours_linear = linear_figures(model, ours)
+        ours_sim = "-" if args.linear else episode_figures(model, ours, profile, args.physics_rate)
         print(
-            f"| `{stem}` | {theirs.duration:.2f} | {_pair(linear[0])} | {_pair(linear[1])} | "
-            f"{_ratios(linear[1], linear[0])} | {_pair(sim[0])} | {_pair(sim[1])} | "
-            f"{_ratios(sim[1], sim[0])} | {linear_figures(model, upright)[1]:.3g} | "
+            f"| `{stem}` | {theirs.duration:.2f} | {_pair(theirs_linear)} | {_pair(ours_linear)} | "
+            f"{_ratios(ours_linear, theirs_linear)} | {_pair(theirs_sim)} | {_pair(ours_sim)} | "
+            f"{_ratios(ours_sim, theirs_sim)} | {linear_figures(model, upright)[1]:.3g} | "
             f"{ours.summary['max_pitch']:.3f} | {ours.summary['max_deviation_mm']:.3g} |",
             flush=True,
         )
