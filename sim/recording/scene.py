@@ -97,6 +97,7 @@ def log_body_poses(
 
     A body welded to the world (base, table) gets one static pose instead of a column.
     """
+    time = rr.TimeColumn(timeline, duration=t)  # one column object for every body
     for column, body in enumerate(bodies):
         if model.body_weldid[body] == 0:
             rec.log(
@@ -109,7 +110,7 @@ def log_body_poses(
             continue
         rec.send_columns(
             body_entity(model, body),
-            indexes=[rr.TimeColumn(timeline, duration=t)],
+            indexes=[time],
             columns=rr.Transform3D.columns(
                 translation=positions[:, column], quaternion=xyzw(quaternions[:, column])
             ),

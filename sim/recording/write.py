@@ -65,12 +65,14 @@ def episode_blueprint(with_tilt: bool = False) -> rrb.Blueprint:
 
 
 def _series(
-    rec: rr.RecordingStream, entity: str, name: str, t: np.ndarray, values: np.ndarray
+    rec: rr.RecordingStream, entity: str, name: str, time: rr.TimeColumn, values: np.ndarray
 ) -> None:
+    """One named scalar series on the ``time`` column (one column object for every series: its
+    conversion is a third of a series' cost)."""
     rec.log(entity, rr.SeriesLines(names=name), static=True)
     rec.send_columns(
         entity,
-        indexes=[rr.TimeColumn(TIMELINE, duration=t)],
+        indexes=[time],
         columns=rr.Scalars.columns(scalars=np.asarray(values, dtype=float)),
     )
 
@@ -170,7 +172,7 @@ def log_episode(
         rr.LineStrips3D([traces.container_position], colors=[[255, 120, 40]], radii=[0.001]),
         static=True,
     )
-    t = traces.t
+    t = rr.TimeColumn(TIMELINE, duration=traces.t)
     for k, name in enumerate(joint_names):
         _series(
             rec, f"/joints/commanded/{name}", f"{name} commanded", t, traces.joint_commands[:, k]
