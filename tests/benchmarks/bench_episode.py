@@ -1,6 +1,9 @@
 """Benchmark of the MuJoCo episode end to end, and its IK and model build against the old path.
 
-Run: python tests/benchmarks/bench_episode.py   (not collected by pytest)
+Run: python tests/benchmarks/bench_episode.py [--cpu] [--repeats N]   (not collected by pytest)
+--cpu times every stage in the process's CPU time (all its threads) instead of the wall clock: on a
+shared machine under load the wall clock measures the scheduler; on an idle one the two agree, but
+for the recording, whose writer threads run beside the main one.
 Task: the user's main job, the Martini glass on the paper's maneuver (tray, 0.45 m in 1.6 s, then three
 first-mode periods of hold), control at 500 Hz, physics at 1 kHz, warm identification cache, in
 process. Stages: plan, build (glass part, scene and IK model; cached by content after the first
@@ -15,6 +18,7 @@ most 5x the physics.
 
 from __future__ import annotations
 
+import argparse
 import os
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
@@ -95,6 +99,14 @@ def old_path_stages() -> dict[str, float]:
 
 
 def main() -> None:
+    global REPEATS
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cpu", action="store_true", help="CPU time instead of the wall clock")
+    parser.add_argument("--repeats", type=int, default=REPEATS, help="runs per figure (best of)")
+    args = parser.parse_args()
+    REPEATS = max(1, args.repeats)
+    if args.cpu:  # every stage's clock, the episode's own timings included
+        time.perf_counter = time.process_time
     with tempfile.TemporaryDirectory() as folder:
         one_episode(True, Path(folder))  # warm-up: imports, identification cache, model cache
         print(f"{'':14}" + "".join(f"{s:>12}" for s in STAGES) + f"{'total':>9}{'RTF':>8}")
