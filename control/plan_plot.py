@@ -52,13 +52,11 @@ def plan_figure(model: PendulumModel, plan: Plan) -> Figure:
     axes[0].plot(t, trajectory.x_P, label="pivot $x_P$")
     axes[0].plot(t, origin, "--", label="container origin")
     axes[0].set_ylabel("position [m]")
-    axes[1].plot(t, np.degrees(trajectory.phi), label=r"tray pitch $\varphi$")
-    axes[1].set_ylabel(r"pitch $\varphi$ [°]")
+    axes[1].plot(t, trajectory.phi, label=r"tray pitch $\varphi$")
+    axes[1].set_ylabel(r"pitch $\varphi$ [rad]")
     for i in range(n):
-        axes[2 + i].plot(
-            t, np.degrees(trajectory.angles[:, i]), label=f"pendulum {i + 1} (mode {i + 1})"
-        )
-        axes[2 + i].set_ylabel(rf"$\varphi_{i + 1}$ [°]")
+        axes[2 + i].plot(t, trajectory.angles[:, i], label=f"pendulum {i + 1} (mode {i + 1})")
+        axes[2 + i].set_ylabel(rf"$\varphi_{i + 1}$ [rad]")
     if eta is not None:
         for k in _shown_points(model.elevation.points):
             x, y = 1e3 * model.elevation.points[k]
@@ -93,14 +91,14 @@ def comparison_figure(model: PendulumModel, plans: Sequence[Plan]) -> Figure:
         t = trajectory.t
         origin = trajectory.container_origin() @ np.array([*trajectory.direction, 0.0])
         axes[0].plot(t, origin, label=label)
-        axes[1].plot(t, np.degrees(trajectory.phi), label=label)
-        axes[2].plot(t, np.degrees(trajectory.angles[:, 0]), label=label)
+        axes[1].plot(t, trajectory.phi, label=label)
+        axes[2].plot(t, trajectory.angles[:, 0], label=label)
         eta = _wall_elevation_mm(model, plan)
         if eta is not None:
             axes[3].semilogy(t, np.maximum(np.abs(eta).max(axis=1), 1e-8), label=label)
     axes[0].set_ylabel("origin [m]")
-    axes[1].set_ylabel(r"pitch $\varphi$ [°]")
-    axes[2].set_ylabel(r"$\varphi_1$ (mode 1) [°]")
+    axes[1].set_ylabel(r"pitch $\varphi$ [rad]")
+    axes[2].set_ylabel(r"$\varphi_1$ (mode 1) [rad]")
     axes[3].set_ylabel(r"wall max $|\Delta\eta|$ [mm]")
     axes[3].set_xlabel("time [s]")
     names, residual = [], []

@@ -3,6 +3,7 @@ their mode; ``Plan.plot`` writes a real PNG (matplotlib Agg)."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from figure_checks import assert_titled_and_labelled
 
@@ -24,6 +25,11 @@ def test_one_plan_has_a_title_labelled_lines_and_the_wall_elevation(plans):
     assert_titled_and_labelled(fig, "Planned move: tray")
     assert "wall" in fig.axes[-1].get_ylabel()
     assert len(fig.axes) == 2 + model.n_pendulums + 1
+    # angles in rad, like every table and file (issue 11): the pitch and each pendulum as planned
+    angles = [plan.trajectory.phi, *plan.trajectory.angles.T]
+    for ax, expected in zip(fig.axes[1 : 2 + model.n_pendulums], angles, strict=True):
+        assert ax.get_ylabel().endswith("[rad]"), ax.get_ylabel()
+        np.testing.assert_array_equal(ax.get_lines()[0].get_ydata(), expected)
 
 
 def test_the_comparison_names_the_mode_of_each_residual_bar(plans, tmp_path):
@@ -32,6 +38,7 @@ def test_the_comparison_names_the_mode_of_each_residual_bar(plans, tmp_path):
     assert_titled_and_labelled(fig, "Methods compared")
     bars = [tick.get_text() for tick in fig.axes[-1].get_xticklabels()]
     assert all("(mode " in name for name in bars), bars
+    assert [ax.get_ylabel()[-5:] for ax in fig.axes[1:3]] == ["[rad]", "[rad]"]
     compared[0].plot(str(tmp_path / "both.png"), model, compare=compared[1:])  # `plan --plot`'s
     assert (tmp_path / "both.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 

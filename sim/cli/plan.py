@@ -12,7 +12,6 @@ atomically, so a bad request leaves no output behind.
 from __future__ import annotations
 
 import argparse
-import math
 from collections.abc import Sequence
 from dataclasses import asdict, replace
 from typing import TYPE_CHECKING, Any
@@ -102,7 +101,7 @@ def _print_plan(plan: Plan) -> None:
     if s.hautus_residual is not None:
         print(f"Hautus test       residual {s.hautus_residual:.1e}, margin {s.hautus_margin:.3g}")
     print(f"duration          {s.duration:.4g} s for {s.distance:.4g} m")
-    print(f"max pitch         {math.degrees(s.max_pitch):.3f} deg")
+    print(f"max pitch         {s.max_pitch:.4f} rad")
     print(f"max acceleration  {s.max_acceleration:.3f} m/s^2")
     print(f"peak [rad]        {_format(s.peak_rad)}")
     print(f"residual [rad]    {_format(s.residual_rad)}")
@@ -117,7 +116,7 @@ def _print_plan(plan: Plan) -> None:
 
 def _print_table(plans: list[Plan]) -> None:
     print(
-        f"{'method':13} {'L_T [mm]':>9} {'T [s]':>6} {'pitch [deg]':>11} {'acc [m/s2]':>10} "
+        f"{'method':13} {'L_T [mm]':>9} {'T [s]':>6} {'pitch [rad]':>11} {'acc [m/s2]':>10} "
         f"{'resid. elev. [mm]':>17}  residual amplitude per mode [rad]"
     )
     for plan in plans:
@@ -125,7 +124,7 @@ def _print_table(plans: list[Plan]) -> None:
         length = "-" if plan.tray_length is None else f"{plan.tray_length * 1e3:.3f}"
         eta = "-" if s.residual_elevation_mm is None else f"{s.residual_elevation_mm:.3e}"
         print(
-            f"{s.method:13} {length:>9} {s.duration:6.3f} {math.degrees(s.max_pitch):11.3f} "
+            f"{s.method:13} {length:>9} {s.duration:6.3f} {s.max_pitch:11.4f} "
             f"{s.max_acceleration:10.3f} {eta:>17}  {_format(s.residual_rad)}"
         )
 

@@ -164,7 +164,7 @@ def _record(args: argparse.Namespace) -> dict[str, Any]:
 
 def _print(record: dict[str, Any]) -> None:
     print(
-        f"{'method':13} {'pitch [deg]':>11}  insensitivity band of the first frequency (5 % of upright)"
+        f"{'method':13} {'pitch [rad]':>11}  insensitivity band of the first frequency (5 % of upright)"
     )
     for method, entry in record["methods"].items():
         bands = "   ".join(
@@ -172,7 +172,7 @@ def _print(record: dict[str, Any]) -> None:
             + ("" if b["closed"] else " (grid end)")
             for z, b in entry["insensitivity"].items()
         )
-        print(f"{method:13} {math.degrees(entry['max_pitch']):11.3f}  {bands}")
+        print(f"{method:13} {entry['max_pitch']:11.4f}  {bands}")
     if record["fill_errors_mm"]:
         zeta = next(iter(next(iter(record["methods"].values()))["fill"]))
         print(f"\nresidual wall elevation [mm] against the fill error [mm], ζ {zeta}")

@@ -10,7 +10,6 @@ and written (every file atomically, after all the work).
 from __future__ import annotations
 
 import argparse
-import math
 from dataclasses import asdict
 from typing import TYPE_CHECKING
 
@@ -37,7 +36,7 @@ def _print(plan: SpatialPlan) -> None:
             "duration",
             f"{s['duration']:.4g} s along {s['path_length']:.4g} m, turn {s['turn']:.4g} rad",
         ),
-        ("max tilt", f"{math.degrees(s['max_pitch']):.3f} deg"),
+        ("max tilt", f"{s['max_pitch']:.4f} rad"),
         ("max acceleration", f"{s['max_acceleration']:.3f} m/s^2"),
         (
             "deviation",
