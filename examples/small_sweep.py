@@ -20,10 +20,10 @@ def main() -> None:
     result = st.sweep(
         "martini", tray_masses=[0.1, 0.3, 1.0], durations=[1.2, 1.6], out=args.out, sim=args.sim
     )
-    columns = ("tray_mass", "duration", "tray_length", "residual_elevation_mm")
+    columns = ("tray_mass", "duration", "tray_length_mm", "residual_elevation_mm")
     mass, duration, length, residual = (result.column(c) for c in columns)
     print(f"{'m_T [kg]':>8} {'T [s]':>6} {'L_T [mm]':>9} {'residual [mm]':>14}")
-    for row in np.column_stack([mass, duration, length * 1e3, residual]):
+    for row in np.column_stack([mass, duration, length, residual]):
         print(f"{row[0]:8.2f} {row[1]:6.2f} {row[2]:9.2f} {row[3]:14.3e}")
     if args.plot:
         result.plot(args.plot)

@@ -73,7 +73,7 @@ def test_plan_only_sweep_writes_one_row_per_point_with_the_planner_numbers(model
         tray_mass=0.3,
         duration=1.6,
     )
-    assert float(row["tray_length"]) == plan.tray_length
+    assert float(row["tray_length_mm"]) == plan.tray_length * 1e3
     assert float(row["residual_rad_3"]) == plan.summary.residual_rad[2]
     assert row["error"] == ""
 
@@ -168,8 +168,8 @@ def test_point_without_tray_length_is_recorded_with_its_reason(model, tmp_path):
     run_grid(model, tmp_path / "s.csv", points=points)
     rows = by_key(read_rows(tmp_path / "s.csv"))
     failed, solved = rows[("1e-05", "1.6", "tray")], rows[("0.3", "1.6", "tray")]
-    assert failed["error"].startswith("No tray length") and failed["tray_length"] == ""
-    assert solved["error"] == "" and float(solved["tray_length"]) > 0
+    assert failed["error"].startswith("No tray length") and failed["tray_length_mm"] == ""
+    assert solved["error"] == "" and float(solved["tray_length_mm"]) > 0
 
 
 def test_sim_sweep_records_the_episode_metrics(model, tmp_path):
@@ -211,7 +211,7 @@ def test_the_result_reads_the_file_back_and_draws_titled_heat_maps(model, tmp_pa
     result = SweepResult.read(tmp_path / "s.csv")
     assert result.to_csv() == (tmp_path / "s.csv").read_text()
     assert result.to_record() == read_rows(tmp_path / "s.csv") and len(result) == 6
-    mass, length = result.column("tray_mass"), result.column("tray_length")
+    mass, length = result.column("tray_mass"), result.column("tray_length_mm")
     np.testing.assert_array_equal(np.isnan(length), mass == 1e-5)  # no tray length: the error
     assert np.array_equal(result.failed, mass == 1e-5) and result.unit("tray_mass") == "kg"
     fig = sweep_figure(result)
@@ -261,20 +261,50 @@ def test_the_file_is_headed_by_its_schema_and_a_resume_refuses_another(model, tm
     assert main([*words, "--workers", "1", "--out", str(out)]) == 0
     lines = out.read_text().splitlines()
     head = read_csv_header(lines)
-    assert (head["schema"], head["sloshtray_version"]) == ("sloshtray.sweep/1", st.__version__)
+    assert (head["schema"], head["sloshtray_version"]) == ("sloshtray.sweep/2", st.__version__)
     assert head["units"]["*_mm"] == "mm" and unit_of("max_pitch", head["units"]) == "rad"
     assert lines[3].startswith("tray_mass,duration,")  # the column names after the 3 header lines
     old = tmp_path / "old.csv"  # as written before the header lines
     old.write_text("\n".join(lines[3:]) + "\n")
     assert main([*words, "--workers", "1", "--out", str(old)]) == 0
     assert "2 points: 0 computed, 2 already" in capsys.readouterr().err
-    other = out.read_text().replace("sloshtray.sweep/1", "sloshtray.trajectory/1")
-    out.write_text(other)
-    assert main([*words, "--workers", "1", "--out", str(out)]) == 2
-    message = capsys.readouterr().err.strip()
-    assert "schema 'sloshtray.trajectory/1', not 'sloshtray.sweep/1'" in message
-    assert message.count(".") <= 4 and "\n" not in message  # one sentence
-    assert out.read_text() == other
+    current = out.read_text()
+    for schema in ("sloshtray.trajectory/1", "sloshtray.sweep/1"):
+        other = current.replace("sloshtray.sweep/2", schema)
+        out.write_text(other)
+        assert main([*words, "--workers", "1", "--out", str(out)]) == 2
+        message = capsys.readouterr().err.strip()
+        assert f"schema '{schema}', not 'sloshtray.sweep/2', and cannot be resumed" in message
+        assert "give another --out or remove it" in message
+        assert message.count(".") <= 6 and "\n" not in message  # one sentence
+        assert out.read_text() == other
+
+
+def test_a_version_1_file_reads_and_plots_with_its_tray_length_in_mm(model, tmp_path):
+    """``sloshtray.sweep/1`` gave the tray length in m (``tray_length``): read back, it is the
+    current file's ``tray_length_mm`` column, 1000 times its cells, and the heat map draws it."""
+    from sloshtray.sim.sweep.plot import sweep_figure
+    from sloshtray.sim.sweep.result import SweepResult
+
+    points = sweep_points([1e-5, 0.3], [1.6], [0.45], [0.05], ["tray"])
+    run_grid(model, tmp_path / "s.csv", points=points)
+    current = SweepResult.read(tmp_path / "s.csv")
+    k = current.columns.index("tray_length_mm")
+    old_cells = [v if v == "" else repr(float(v) / 1e3) for v in current.cells[:, k]]
+    lines = (tmp_path / "s.csv").read_text().splitlines()
+    body = [",".join(current.columns).replace("tray_length_mm", "tray_length")]
+    for row, cell in zip(current.cells.tolist(), old_cells, strict=True):
+        body.append(",".join([*row[:k], cell, *row[k + 1 :]]))
+    head = [line.replace("sloshtray.sweep/2", "sloshtray.sweep/1") for line in lines[:3]]
+    for name, text in (("v1.csv", head + body), ("bare.csv", body)):  # with / without header lines
+        (tmp_path / name).write_text("\n".join(text) + "\n")
+        old = SweepResult.read(tmp_path / name)
+        assert old.columns == current.columns
+        np.testing.assert_allclose(old.column("tray_length_mm"), current.column("tray_length_mm"))
+        assert np.isnan(old.column("tray_length_mm")[0]) and old.failed[0]
+    assert old.header == {} and SweepResult.read(tmp_path / "v1.csv").unit("tray_length_mm") == "mm"
+    titles = [ax.get_title() for ax in sweep_figure(old).axes]
+    assert "tray length L_T" in titles
 
 
 def test_a_plan_beyond_the_robot_is_recorded_infeasible_with_its_reason(model, tmp_path):

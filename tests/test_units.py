@@ -67,6 +67,7 @@ def test_every_number_of_every_file_has_one_unit_the_same_across_files(outputs):
         "residual_elevation_mm": "mm",
         "peak_elevation_mm": "mm",
         "tray_length": "m",
+        "tray_length_mm": "mm",
         "distance": "m",
         "pivot_height": "m",
         "max_pitch": "rad",

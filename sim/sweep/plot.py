@@ -17,7 +17,7 @@ if TYPE_CHECKING:
 PANELS: tuple[tuple[str, str, bool], ...] = (
     ("sim_residual_elevation_mm", "residual elevation, MuJoCo [mm]", True),
     ("residual_elevation_mm", "residual elevation, linear check [mm]", True),
-    ("tray_length", "tray length L_T [m]", False),
+    ("tray_length_mm", "tray length L_T [mm]", False),
     ("max_pitch", "peak pitch [rad]", False),
     ("sim_max_joint_speed_ratio", "peak joint speed / limit", False),
 )

@@ -37,7 +37,7 @@ from sloshtray.sim.sweep.grid import INPUT_COLUMNS, SweepPoint
 from sloshtray.sim.sweep.store import SweepStore
 
 PLAN_COLUMNS = (
-    "tray_length",
+    "tray_length_mm",
     "max_pitch",
     "max_acceleration",
     "residual_elevation_mm",
@@ -121,10 +121,10 @@ def evaluate_point(
         model = model_from_dict(model_record)
         plan = _planned(model, point, options)
         summary = plan.to_record()
-        row.update({c: summary.get(c) for c in PLAN_COLUMNS if c != "tray_length"})
+        row.update({c: summary.get(c) for c in PLAN_COLUMNS if c != "tray_length_mm"})
         if options.task is not None:
             row["max_deviation_mm"] = summary["max_deviation_mm"]
-        row["tray_length"] = plan.tray_length
+        row["tray_length_mm"] = None if plan.tray_length is None else plan.tray_length * 1e3
         row.update(_per_mode("residual_rad", summary["residual_rad"]))
         row.update(_per_mode("peak_rad", summary["peak_rad"]))
         if options.sim:

@@ -3,7 +3,8 @@ its heat maps through it).
 
 The CSV is written row by row as points finish (:mod:`.store`, resumable), so the file is the
 source: :meth:`SweepResult.read` takes it whole, ``to_csv()`` gives its text back byte for byte (the
-store's own header and cell formats), ``to_record()`` its rows as the text dicts a CSV reader gives.
+store's own header and cell formats; a ``sloshtray.sweep/1`` file comes back with its tray length
+converted to mm), ``to_record()`` its rows as the text dicts a CSV reader gives.
 """
 
 from __future__ import annotations
@@ -19,6 +20,9 @@ from typing import Any
 import numpy as np
 
 from sloshtray.files import header_lines, read_csv_header
+from sloshtray.sim.sweep.grid import format_value
+from sloshtray.sim.sweep.store import SCHEMA, TEXT_COLUMNS
+from sloshtray.units import column_units
 
 
 @dataclass(frozen=True)
@@ -39,7 +43,7 @@ class SweepResult:
         table = list(csv.reader(io.StringIO("".join(lines[len(head) :]))))
         columns = tuple(table[0]) if table else ()
         cells = np.array(table[1:], dtype=str).reshape(len(table) - 1 if table else 0, len(columns))
-        return cls(read_csv_header([line.rstrip("\n") for line in head]), columns, cells)
+        return _upgraded(cls(read_csv_header([line.rstrip("\n") for line in head]), columns, cells))
 
     def __len__(self) -> int:
         return self.cells.shape[0]
@@ -88,3 +92,25 @@ class SweepResult:
         from sloshtray.sim.sweep.plot import plot_sweep
 
         plot_sweep(self, path, title)
+
+
+OLD_LENGTH_COLUMNS = {"tray_length": "tray_length_mm"}
+"""The length columns in m of a ``sloshtray.sweep/1`` file (or one without a schema line), and their
+names in mm since ``sloshtray.sweep/2``."""
+
+
+def _upgraded(result: SweepResult) -> SweepResult:
+    """An older sweep file as the current schema: its length columns in m converted to mm."""
+    old = [c for c in result.columns if c in OLD_LENGTH_COLUMNS]
+    if not old:
+        return result
+    cells = result.cells.copy()
+    for name in old:
+        k = result.columns.index(name)
+        cells[:, k] = [v if v == "" else format_value(float(v) * 1e3) for v in cells[:, k]]
+    columns = tuple(OLD_LENGTH_COLUMNS.get(c, c) for c in result.columns)
+    header = dict(result.header)
+    if header:
+        header["schema"] = SCHEMA
+        header["units"] = column_units([c for c in columns if c not in TEXT_COLUMNS])
+    return SweepResult(header, columns, cells)

@@ -4,8 +4,8 @@ Every row is written with one `write` and flushed to disk before the next point 
 or Ctrl-C loses at most the points still running. A re-run with the same file reads the keys of the
 rows already there and skips those points; a torn last line (a crash during the write) is cut off.
 The file starts with the '# schema: ...' / '# sloshtray_version: ...' lines of every CSV the command
-line writes (:func:`sloshtray.files.csv_header`); a file of another schema is refused, a file written
-before these lines existed is still resumed.
+line writes (:func:`sloshtray.files.csv_header`); a file of another schema (an older one too) is
+refused, a file written before these lines existed is still resumed when its columns are this sweep's.
 """
 
 from __future__ import annotations
@@ -23,7 +23,9 @@ from sloshtray.errors import InputError
 from sloshtray.files import csv_header, read_csv_header
 from sloshtray.sim.sweep.grid import INPUT_COLUMNS, SweepPoint, format_value
 
-SCHEMA = "sloshtray.sweep/1"
+SCHEMA = "sloshtray.sweep/2"
+"""Version 2 gives the tray length in mm (``tray_length_mm``, like every length of a table); version 1
+gave it in m (``tray_length``): :class:`~sloshtray.sim.sweep.result.SweepResult` still reads it."""
 TEXT_COLUMNS = frozenset({"method", "model", "robot", "task", "sim_feasible", "error"})
 """The columns that hold text, not numbers (the others' units head the file)."""
 
@@ -91,8 +93,8 @@ class SweepStore:
         schema = read_csv_header(head).get("schema", SCHEMA)
         if schema != SCHEMA:
             raise InputError(
-                f"The sweep file '{self.path}' has schema {schema!r}, not {SCHEMA!r}; "
-                "give another --out or remove it."
+                f"The sweep file '{self.path}' has schema {schema!r}, not {SCHEMA!r}, and cannot "
+                "be resumed (it can still be read and plotted); give another --out or remove it."
             )
         rows = list(csv.reader(io.StringIO(text[sum(len(line) + 1 for line in head) :])))
         if not rows or rows[0] != self.columns:
