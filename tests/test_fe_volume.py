@@ -73,6 +73,9 @@ def test_a_smooth_profile_of_hundreds_of_points_meshes_in_3d(tmp_path):
     x, y, z = facet_nodes(mesh, "wall")
     wall = glass.wetted_profile.sample(64)  # (r, z) rising along the wall
     assert np.abs(np.hypot(x, y) - np.interp(z, wall[:, 1], wall[:, 0])).max() < 1e-8
+    # finer than its pieces' merge length once was (0.1 x the element size): still one curve
+    x, y, z = facet_nodes(volume_mesh(glass, 0.003, half=True), "wall")
+    assert np.abs(np.hypot(x, y) - np.interp(z, wall[:, 1], wall[:, 0])).max() < 1e-8
     fe = FEModel(VolumeDiscretisation.of_mesh(mesh, half=True), kind="3d", half=True)
     first = excited(fe, 6)[0].omega
     reference = excited(build_fe_model(glass, "axisymmetric", mesh_size=0.004), 3)[0].omega

@@ -54,6 +54,10 @@ SMOOTH_JOINT_TOLERANCE = 1e-9
 """Sine of the angle below which two wall pieces join tangentially (a smooth spline's joins are G1 to
 rounding) and are handed to gmsh as one curve when short (SHORT_PIECE_FRACTION)."""
 SHORT_PIECE_FRACTION = 0.1
+FINE_PIECE_FRACTION = 0.1
+"""On fine meshes the merge length is SHORT_PIECE_FRACTION x this fraction of the wall's length, not of
+the element size: a spline through hundreds of points stays one curve at any size (the 241-point wine
+glass failed to mesh at 3 and 4 mm with 166 pieces of ~0.4 mm each)."""
 """A wall piece shorter than this fraction of the element size is merged with its tangent neighbours
 (a spline through hundreds of points); longer pieces keep their own curve, whose end nodes follow the
 wall more closely on coarse meshes (the Martini glass's volume at 30 mm: 1.2e-3 off, merged 4.0e-3)."""
@@ -264,7 +268,7 @@ def _add_meridian_surface(container: Container, plane: str, size: float) -> int:
     pieces = container.wetted_profile.pieces
     bottom = point(*pieces[0][0])
     start, curves = bottom, []
-    for run in _smooth_runs(pieces, size):
+    for run in _smooth_runs(pieces, max(size, FINE_PIECE_FRACTION * _wall_length(pieces))):
         end = point(*run[-1][-1])
         if len(run) > 1:
             curves.append(_add_bezier_chain(run, start, end, point))
@@ -278,6 +282,11 @@ def _add_meridian_surface(container: Container, plane: str, size: float) -> int:
     curves.append(occ.addLine(start, centre))
     curves.append(occ.addLine(centre, bottom))
     return occ.addPlaneSurface([occ.addCurveLoop(curves)])
+
+
+def _wall_length(pieces: tuple[np.ndarray, ...]) -> float:
+    """Length of the wall's control polygon [m] (at least its arc length)."""
+    return float(sum(np.linalg.norm(np.diff(piece, axis=0), axis=1).sum() for piece in pieces))
 
 
 def _smooth_runs(pieces: tuple[np.ndarray, ...], size: float) -> list[list[np.ndarray]]:
