@@ -215,7 +215,7 @@ def test_the_result_reads_the_file_back_and_draws_titled_heat_maps(model, tmp_pa
     np.testing.assert_array_equal(np.isnan(length), mass == 1e-5)  # no tray length: the error
     assert np.array_equal(result.failed, mass == 1e-5) and result.unit("tray_mass") == "kg"
     fig = sweep_figure(result)
-    assert_titled_and_labelled(fig, "Sweep: method tray, distance 0.45 m")
+    assert_titled_and_labelled(fig, "Sweep: method tray, distance 450 mm")
     assert [ax.get_title() for ax in fig.axes[:3]] == [
         "residual elevation, linear check",
         "tray length L_T",
@@ -280,29 +280,35 @@ def test_the_file_is_headed_by_its_schema_and_a_resume_refuses_another(model, tm
         assert out.read_text() == other
 
 
-def test_a_version_1_file_reads_and_plots_with_its_tray_length_in_mm(model, tmp_path):
-    """``sloshtray.sweep/1`` gave the tray length in m (``tray_length``): read back, it is the
-    current file's ``tray_length_mm`` column, 1000 times its cells, and the heat map draws it."""
+def test_a_version_1_file_reads_and_plots_with_its_lengths_in_mm(model, tmp_path):
+    """``sloshtray.sweep/1`` gave its lengths in m (``distance``, ``pivot_height``, ``tray_length``):
+    read back, they are the current file's ``*_mm`` columns, 1000 times its cells, and the heat map
+    draws it."""
     from sloshtray.sim.sweep.plot import sweep_figure
-    from sloshtray.sim.sweep.result import SweepResult
+    from sloshtray.sim.sweep.result import OLD_LENGTH_COLUMNS, SweepResult
 
     points = sweep_points([1e-5, 0.3], [1.6], [0.45], [0.05], ["tray"])
     run_grid(model, tmp_path / "s.csv", points=points)
     current = SweepResult.read(tmp_path / "s.csv")
-    k = current.columns.index("tray_length_mm")
-    old_cells = [v if v == "" else repr(float(v) / 1e3) for v in current.cells[:, k]]
+    in_mm = {current.columns.index(mm) for mm in OLD_LENGTH_COLUMNS.values()}
+    old_names = {mm: m for m, mm in OLD_LENGTH_COLUMNS.items()}
+    body = [",".join(old_names.get(c, c) for c in current.columns)]
+    for row in current.cells.tolist():
+        cells = [
+            v if k not in in_mm or v == "" else repr(float(v) / 1e3) for k, v in enumerate(row)
+        ]
+        body.append(",".join(cells))
     lines = (tmp_path / "s.csv").read_text().splitlines()
-    body = [",".join(current.columns).replace("tray_length_mm", "tray_length")]
-    for row, cell in zip(current.cells.tolist(), old_cells, strict=True):
-        body.append(",".join([*row[:k], cell, *row[k + 1 :]]))
     head = [line.replace("sloshtray.sweep/2", "sloshtray.sweep/1") for line in lines[:3]]
     for name, text in (("v1.csv", head + body), ("bare.csv", body)):  # with / without header lines
         (tmp_path / name).write_text("\n".join(text) + "\n")
         old = SweepResult.read(tmp_path / name)
         assert old.columns == current.columns
-        np.testing.assert_allclose(old.column("tray_length_mm"), current.column("tray_length_mm"))
+        for column in OLD_LENGTH_COLUMNS.values():
+            np.testing.assert_allclose(old.column(column), current.column(column))
         assert np.isnan(old.column("tray_length_mm")[0]) and old.failed[0]
-    assert old.header == {} and SweepResult.read(tmp_path / "v1.csv").unit("tray_length_mm") == "mm"
+    np.testing.assert_allclose(old.column("distance_mm"), [450.0, 450.0])
+    assert old.header == {} and SweepResult.read(tmp_path / "v1.csv").unit("distance_mm") == "mm"
     titles = [ax.get_title() for ax in sweep_figure(old).axes]
     assert "tray length L_T" in titles
 
@@ -332,7 +338,7 @@ def test_a_task_sweep_plans_the_task_and_resumes_on_the_same_task(model, tmp_pat
     plan = plan_task(model, load_task(str(task)), duration=1.2).summary
     assert float(rows["1.2"]["residual_rad_3"]) == plan["residual_rad"][2]
     assert float(rows["1.2"]["max_deviation_mm"]) == plan["max_deviation_mm"]
-    assert float(rows["1.2"]["distance"]) == pytest.approx(np.hypot(0.2, 0.05), rel=1e-9)
+    assert float(rows["1.2"]["distance_mm"]) == pytest.approx(np.hypot(0.2, 0.05) * 1e3, rel=1e-9)
     task.write_text("start = [0.3, -0.1, 0.2]\ngoal = [0.3, 0.1, 0.3]\nduration = 1.0\n")
     for extra in (["--out", str(out)], ["--distance", "0.3"], ["--fe"]):
         assert main([*base, "--duration", "1.0", *extra]) == 2

@@ -1,6 +1,6 @@
 """`sloshtray sweep`: plan (and optionally simulate) a grid of tray masses and durations.
 
-``--task FILE|PRESET`` sweeps a task in 3-D instead of the straight line: its path (the ``distance``
+``--task FILE|PRESET`` sweeps a task in 3-D instead of the straight line: its path (the ``distance_mm``
 column holds the path's length), the grid's durations, tray masses, pivot heights and methods (tray,
 tray-untuned, upright), plan only or with ``--sim``; rows as they finish, resumable on the same task.
 """

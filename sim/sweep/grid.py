@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 import itertools
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -28,12 +28,28 @@ class SweepPoint:
     pivot_height: float  # [m]
     method: str
 
+    def cells(self) -> dict[str, float | str]:
+        """The inputs as the CSV row holds them (INPUT_COLUMNS): lengths in mm, as in every table."""
+        return {
+            "tray_mass": self.tray_mass,
+            "duration": self.duration,
+            "distance_mm": self.distance * 1e3,
+            "pivot_height_mm": self.pivot_height * 1e3,
+            "method": self.method,
+        }
+
     def key(self) -> str:
         """A stable text key for resuming: the inputs as they are written to the CSV."""
-        return "|".join(format_value(v) for v in asdict(self).values())
+        return "|".join(format_value(v) for v in self.cells().values())
 
 
-INPUT_COLUMNS: tuple[str, ...] = ("tray_mass", "duration", "distance", "pivot_height", "method")
+INPUT_COLUMNS: tuple[str, ...] = (
+    "tray_mass",
+    "duration",
+    "distance_mm",
+    "pivot_height_mm",
+    "method",
+)
 
 
 def format_value(value: float | str) -> str:

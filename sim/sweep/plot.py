@@ -42,7 +42,7 @@ def sweep_figure(result: SweepResult, title: str = "") -> Figure:
     plt = pyplot()
     from matplotlib.colors import LogNorm
 
-    first = {k: result.text(k)[0] for k in ("method", "distance", "pivot_height")}
+    first = {k: result.text(k)[0] for k in ("method", "distance_mm", "pivot_height_mm")}
     keep = np.logical_and.reduce([result.text(k) == v for k, v in first.items()])
     masses, durations = result.column("tray_mass")[keep], result.column("duration")[keep]
     panels = [p for p in PANELS if p[0] in result.columns and np.any(result.text(p[0])[keep] != "")]
@@ -69,8 +69,8 @@ def sweep_figure(result: SweepResult, title: str = "") -> Figure:
         ax.set_ylabel("duration [s]")
     fig.suptitle(
         title
-        or f"Sweep: method {first['method']}, distance {first['distance']} m, "
-        f"L_P {first['pivot_height']} m"
+        or f"Sweep: method {first['method']}, distance {float(first['distance_mm']):g} mm, "
+        f"L_P {float(first['pivot_height_mm']):g} mm"
     )
     fig.tight_layout()
     return fig

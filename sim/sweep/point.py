@@ -14,7 +14,7 @@ import functools
 import hashlib
 import json
 import os
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -116,7 +116,7 @@ def evaluate_point(
     model_record: dict[str, Any], point: SweepPoint, options: SweepOptions
 ) -> dict[str, Any]:
     """The flat CSV row of one point: its inputs, its outputs, or its error."""
-    row: dict[str, Any] = asdict(point)
+    row: dict[str, Any] = point.cells()
     try:
         model = model_from_dict(model_record)
         plan = _planned(model, point, options)

@@ -94,7 +94,11 @@ class SweepResult:
         plot_sweep(self, path, title)
 
 
-OLD_LENGTH_COLUMNS = {"tray_length": "tray_length_mm"}
+OLD_LENGTH_COLUMNS = {
+    "tray_length": "tray_length_mm",
+    "distance": "distance_mm",
+    "pivot_height": "pivot_height_mm",
+}
 """The length columns in m of a ``sloshtray.sweep/1`` file (or one without a schema line), and their
 names in mm since ``sloshtray.sweep/2``."""
 

@@ -24,8 +24,9 @@ from sloshtray.files import csv_header, read_csv_header
 from sloshtray.sim.sweep.grid import INPUT_COLUMNS, SweepPoint, format_value
 
 SCHEMA = "sloshtray.sweep/2"
-"""Version 2 gives the tray length in mm (``tray_length_mm``, like every length of a table); version 1
-gave it in m (``tray_length``): :class:`~sloshtray.sim.sweep.result.SweepResult` still reads it."""
+"""Version 2 gives its lengths in mm (``distance_mm``, ``pivot_height_mm``, ``tray_length_mm``, like
+every length of a table); version 1 gave them in m (``distance``, ``pivot_height``, ``tray_length``):
+:class:`~sloshtray.sim.sweep.result.SweepResult` still reads it."""
 TEXT_COLUMNS = frozenset({"method", "model", "robot", "task", "sim_feasible", "error"})
 """The columns that hold text, not numbers (the others' units head the file)."""
 
