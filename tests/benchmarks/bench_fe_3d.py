@@ -16,6 +16,7 @@ import resource
 import tempfile
 import time
 from pathlib import Path
+from queue import Empty
 
 import numpy as np
 
@@ -78,13 +79,21 @@ def _build(container: Container, mesh: str) -> FEModel:
     return build_fe_model(container, "3d", None if mesh == "default" else float(mesh))
 
 
-def measure(container: Container, mesh: str, reference: np.ndarray) -> tuple:
-    """run_case in a fresh process."""
+def measure(container: Container, mesh: str, reference: np.ndarray) -> tuple | None:
+    """run_case in a fresh process; None when that process ends without a result (an error, which
+    it prints, or a kill), so one failing case does not leave the benchmark waiting for ever."""
     context = multiprocessing.get_context("spawn")
     queue = context.Queue()
     process = context.Process(target=run_case, args=(container, mesh, reference, queue))
     process.start()
-    result = queue.get()
+    while True:
+        try:
+            result = queue.get(timeout=1.0)
+            break
+        except Empty:
+            if not process.is_alive():
+                result = None
+                break
     process.join()
     return result
 
@@ -110,7 +119,13 @@ def main() -> None:
         for container, reference in cases:
             earlier_seconds = None
             for mesh in meshes:
-                errors, seconds, cpu, peak, dofs, surface = measure(container, mesh, reference)
+                result = measure(container, mesh, reference)
+                if result is None:
+                    print(
+                        f"{container.name:16s} {mesh:8s} failed (see the error above)", flush=True
+                    )
+                    continue
+                errors, seconds, cpu, peak, dofs, surface = result
                 earlier_seconds = earlier_seconds or seconds
                 text = ", ".join(f"{e:+.1e}" for e in errors)
                 print(
