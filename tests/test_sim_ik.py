@@ -13,7 +13,8 @@ import pytest
 
 from sloshtray.errors import InputError
 from sloshtray.rotations import rotation_angle
-from sloshtray.sim.episode.run import reference_errors, resample, resample_rotations
+from sloshtray.sim.episode.resampling import resample, resample_rotations
+from sloshtray.sim.episode.run import reference_errors
 from sloshtray.sim.robot import dh
 from sloshtray.sim.robot.description import bundled_robots, load_robot
 from sloshtray.sim.robot.ik_tracker import (

@@ -18,8 +18,9 @@ from sloshtray.identification.geometry.container import load_container
 from sloshtray.identification.model_json import write_model
 from sloshtray.identification.model_source import load_model
 from sloshtray.sim import cli
+from sloshtray.sim.episode.feedforward import inverse_dynamics
 from sloshtray.sim.episode.glass_part import GlassOptions
-from sloshtray.sim.episode.run import EpisodeOptions, inverse_dynamics, run_episode
+from sloshtray.sim.episode.run import EpisodeOptions, run_episode
 from sloshtray.sim.robot.feasibility import CONTROL_RATE, RobotFeasibility
 from sloshtray.sim.robot.workspace import TaskPlacement
 

@@ -20,7 +20,6 @@ from typing import Any
 import mujoco
 import numpy as np
 import numpy.typing as npt
-from mujoco import rollout
 
 from sloshtray.control.planner import Plan
 from sloshtray.control.task.spatial_plan import SpatialPlan, SpatialTrajectory
@@ -28,22 +27,21 @@ from sloshtray.control.trajectory import Trajectory
 from sloshtray.defaults import PHYSICS_RATE
 from sloshtray.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
-from sloshtray.rotations import matrices_from_wxyz, rotation_angles
-from sloshtray.sim.episode.contacts import touching
+from sloshtray.rotations import rotation_angles
+from sloshtray.sim.episode.feedforward import payload_feedforward
 from sloshtray.sim.episode.glass_part import (
     GlassOptions,
     GlassPart,
     build_glass_part,
-    damping_coefficients,
 )
 from sloshtray.sim.episode.metrics import (
     BodySamples,
     EpisodeMetrics,
     EpisodeTraces,
     episode_record,
-    liquid_reaction,
     run_figures,
 )
+from sloshtray.sim.episode.rollout import settle, simulate
 from sloshtray.sim.episode.scene import Scene, build_scene
 from sloshtray.sim.episode.setup_cache import cached_setup, setup_key
 from sloshtray.sim.episode.task_metrics import TaskMetrics, task_record
@@ -55,16 +53,10 @@ from sloshtray.sim.robot.ik_tracker import (
     tool_poses,
 )
 from sloshtray.sim.robot.seeds import task_seed
-from sloshtray.sim.robot.servo import feedforward_ctrl, servo_gains
 from sloshtray.sim.robot.spline_ik import track_with_spline
 from sloshtray.sim.robot.workspace import TaskPlacement
 from sloshtray.sizes import check_memory
 
-# Rest before the move: the arm sags under the payload (servo loops settle in ~0.1 s) and the
-# pendulums, critically damped meanwhile, come to rest: (1 + ωt)e^{−ωt} < 1e-3 for ω_1 t ≥ 10.
-SETTLE_MIN_SECONDS = 0.25
-SETTLE_PERIODS = 10.0  # [1/ω_1]
-SETTLE_DAMPING_RATIO = 1.0  # pendulum damping during the settling only
 BYTES_PER_PHYSICS_STEP = 1200
 """Memory of one physics step at peak: the rollout's states and sensors, the servo references and
 the traces, the contact check (tracemalloc: 1110 B per step for the three-pendulum Martini episode)."""
@@ -225,117 +217,6 @@ def check_joint_speeds(joints: JointTrajectory, robot: RobotDescription) -> floa
     return float(ratio[k, joint])
 
 
-_INVERSE_DYNAMICS_OFF = (
-    mujoco.mjtDisableBit.mjDSBL_CONTACT
-    | mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
-    | mujoco.mjtDisableBit.mjDSBL_SENSOR
-)
-
-
-def inverse_dynamics(
-    scene: Scene, joints: JointTrajectory, trajectory: Trajectory | SpatialTrajectory
-) -> tuple[np.ndarray, np.ndarray]:
-    """Joint torques (T, n) [N m] the reference motion needs, and (T, n) the link-weight share of them.
-
-    Inverse dynamics of the composed scene (arm with its armature, glass, liquid) along the IK
-    samples, with the pendulums on the plan's predicted angles: the first array is the whole torque
-    each joint delivers; the second is the part the robot's own link-weight compensation
-    (actuatorgravcomp) supplies.
-    """
-    physics, part = scene.physics, scene.part
-    m = physics.model.ptr
-    data = mujoco.MjData(m)
-    robot = physics.bind(scene.joints)
-    hinges = physics.bind(part.hinges_y + part.hinges_x)
-    robot_q, robot_v = np.asarray(robot.qposadr), np.asarray(robot.dofadr)
-    hinge_q, hinge_v = np.asarray(hinges.qposadr), np.asarray(hinges.dofadr)
-    dt = float(joints.t[1] - joints.t[0])
-    qdd = np.gradient(joints.qd, dt, axis=0)
-    hinge_angles, hinge_rates = planned_hinges(trajectory)
-    angles = resample(trajectory.t, hinge_angles, joints.t)
-    rates = resample(trajectory.t, hinge_rates, joints.t)
-    angle_accelerations = np.gradient(rates, dt, axis=0)
-    qpos = np.tile(data.qpos, (joints.t.size, 1))
-    qvel = np.zeros((joints.t.size, m.nv))
-    qacc = np.zeros((joints.t.size, m.nv))
-    qpos[:, robot_q], qvel[:, robot_v], qacc[:, robot_v] = joints.q, joints.qd, qdd
-    qpos[:, hinge_q], qvel[:, hinge_v] = angles, rates
-    qacc[:, hinge_v] = angle_accelerations
-    repeated = np.zeros(joints.t.size, dtype=bool)
-    repeated[1:] = (
-        np.all(qpos[1:] == qpos[:-1], axis=1)
-        & np.all(qvel[1:] == qvel[:-1], axis=1)
-        & np.all(qacc[1:] == qacc[:-1], axis=1)
-    )
-    # One mj_inverse per distinct sample, with collision detection, constraints and sensors off:
-    # the reference motion touches nothing (the episode's contact sensor checks it), so they add
-    # nothing to the torques and cost 40 % of the call.
-    distinct = np.flatnonzero(~repeated)
-    forces = np.empty((distinct.size, 2, m.nv))
-    flags = m.opt.disableflags
-    m.opt.disableflags = flags | _INVERSE_DYNAMICS_OFF
-    # MjData's arrays as views, bound once (each attribute access builds a new array).
-    q_in, v_in, a_in = data.qpos, data.qvel, data.qacc
-    inverse, gravcomp = data.qfrc_inverse, data.qfrc_gravcomp
-    try:
-        for row, k in enumerate(distinct):
-            q_in[:], v_in[:], a_in[:] = qpos[k], qvel[k], qacc[k]
-            mujoco.mj_inverse(m, data)
-            forces[row, 0], forces[row, 1] = inverse, gravcomp
-    finally:
-        m.opt.disableflags = flags
-    # A repeated sample takes the last distinct sample's torques.
-    rows = np.cumsum(~repeated) - 1
-    torques, link_weights = forces[rows][:, 0, robot_v], forces[rows][:, 1, robot_v]
-    return torques, link_weights
-
-
-def planned_hinges(trajectory: Trajectory | SpatialTrajectory) -> tuple[np.ndarray, np.ndarray]:
-    """The plan's pendulum angles and rates (T, 2N) on MuJoCo's hinges, about y then about x."""
-    if isinstance(trajectory, SpatialTrajectory):
-        about_y, about_x, rate_y, rate_x = trajectory.hinge_angles()
-        return np.hstack([about_y, about_x]), np.hstack([rate_y, rate_x])
-    lateral = np.zeros_like(trajectory.angles)
-    return np.hstack([trajectory.angles, lateral]), np.hstack([trajectory.angle_rates, lateral])
-
-
-def payload_feedforward(
-    scene: Scene, joints: JointTrajectory, trajectory: Trajectory | SpatialTrajectory
-) -> np.ndarray:
-    """Servo torques (T, n) [N m] that the reference motion needs beyond the servo's own terms.
-
-    The :func:`inverse_dynamics` torques minus the link weights that the robot already compensates
-    (actuatorgravcomp): like a UR controller that knows its payload. Sent as a position offset τ/kp
-    on top of the velocity feed-forward.
-    """
-    torques, link_weights = inverse_dynamics(scene, joints, trajectory)
-    return torques - link_weights
-
-
-def _settle(scene: Scene, q_start: np.ndarray, hold_torque: np.ndarray) -> None:
-    """Hold q_start while the arm sags under the payload and the (damped) pendulums come to rest."""
-    physics, part = scene.physics, scene.part
-    scene.set_joint_positions(q_start)
-    actuators = physics.bind(scene.actuators)
-    kp, _ = servo_gains(physics.model.ptr, actuators.element_id)
-    actuators.ctrl = q_start + hold_torque / kp
-    hinges = physics.bind(part.hinges_y + part.hinges_x)
-    damping = hinges.damping.copy()
-    critical = damping_coefficients(part.model, [SETTLE_DAMPING_RATIO] * part.model.n_pendulums)
-    hinges.damping = np.concatenate([critical, critical])
-    seconds = max(SETTLE_MIN_SECONDS, SETTLE_PERIODS / float(part.model.natural_frequencies.min()))
-    m = physics.model.ptr
-    flags = m.opt.disableflags
-    m.opt.disableflags = flags | mujoco.mjtDisableBit.mjDSBL_SENSOR  # nothing reads them here
-    try:
-        mujoco.mj_step(m, physics.data.ptr, round(seconds / physics.timestep()))
-    finally:
-        m.opt.disableflags = flags
-    hinges.damping = damping
-    physics.data.time = 0.0
-    mujoco.mj_forward(physics.model.ptr, physics.data.ptr)
-
-
 def run_episode(
     model: PendulumModel,
     plan: Plan | SpatialPlan,
@@ -382,8 +263,8 @@ def run_episode(
     feedforward_seconds = time.perf_counter() - feedforward_start
 
     physics_start = time.perf_counter()
-    _settle(scene, joints.q[0], torques[0])
-    traces, bodies, torque_ratio = _simulate(
+    settle(scene, joints.q[0], torques[0])
+    traces, bodies, torque_ratio = simulate(
         scene,
         joints,
         torques,
@@ -457,115 +338,3 @@ def reference_errors(
     positions, rotations = tool_poses(ik_model, joint_commands)
     position = np.linalg.norm(positions - target_positions, axis=1).max()
     return float(position), float(rotation_angles(target_rotations, rotations).max())
-
-
-def _simulate(
-    scene: Scene,
-    joints: JointTrajectory,
-    torques: np.ndarray,
-    target_positions: np.ndarray,
-    target_rotations: np.ndarray,
-    substeps: int,
-    direction: np.ndarray,
-    pose_rate: float,
-) -> tuple[EpisodeTraces, BodySamples | None, float]:
-    """Step the physics through the joint trajectory and sample everything at every physics step.
-
-    The servo references are known before the run (open loop: the IK samples interpolated to the
-    physics times, with velocity feed-forward), so MuJoCo's ``rollout`` steps the whole episode in C.
-    Row k of every trace is the state at t_k and what MuJoCo computes from it (sensors).
-    """
-    physics, part = scene.physics, scene.part
-    m, d = physics.model.ptr, physics.data.ptr
-    actuator_ids = physics.bind(scene.actuators).element_id
-    kp, kv = servo_gains(m, actuator_ids)
-    steps = (joints.t.size - 1) * substeps
-    rows = steps + 1
-    t = m.opt.timestep * np.arange(rows)
-    q_ref = resample(joints.t, joints.q, t)
-    control = np.zeros((rows, m.nu))
-    qd_ref = resample(joints.t, joints.qd, t)
-    control[:, actuator_ids] = (
-        feedforward_ctrl(kp, kv, q_ref, qd_ref) + resample(joints.t, torques, t) / kp
-    )
-
-    state_spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
-    initial = np.empty(mujoco.mj_stateSize(m, state_spec))
-    mujoco.mj_getState(m, d, initial, state_spec)
-    with rollout.Rollout(nthread=0) as runner:
-        states, sensordata = runner.rollout(m, d, initial, control[None])
-    # state[k] is the state after step k; sensordata[k] was computed from the state before it.
-    states = np.vstack([initial[None], states[0, :-1]])
-    sensordata = sensordata[0]
-    qpos, qvel = states[:, 1 : 1 + m.nq], states[:, 1 + m.nq : 1 + m.nq + m.nv]
-
-    pose = [part.position_sensor, part.orientation_sensor]
-    liquid = [part.com_sensor, part.velocity_sensor, part.angular_momentum_sensor]
-    sensors = physics.bind([*pose, *liquid, *scene.torque_sensors])
-    position, orientation, com, com_velocity, angular_momentum, *servo = (
-        sensordata[:, a : a + n] for a, n in zip(sensors.adr, sensors.dim, strict=True)
-    )
-    robot = physics.bind(scene.joints)
-    hinges_y, hinges_x = physics.bind(part.hinges_y), physics.bind(part.hinges_x)
-    rotation = matrices_from_wxyz(orientation)
-    torques = np.hstack(servo)
-    force_limit = scene.robot.max_torque
-    flange = position - rotation @ (part.tool_rotation.T @ part.tool_position)
-    liquid_force, liquid_torque = liquid_reaction(
-        t,
-        physics.bind(part.liquid).subtreemass,
-        m.opt.gravity,
-        com,
-        com_velocity,
-        angular_momentum,
-        flange,
-    )
-    traces = EpisodeTraces(
-        t=t,
-        direction=np.asarray(direction, dtype=float),
-        container_position=position,
-        container_rotation=rotation,
-        target_position=resample(joints.t, target_positions, t),
-        target_rotation=resample_rotations(joints.t, target_rotations, t),
-        pendulum_angles=qpos[:, hinges_y.qposadr],
-        pendulum_rates=qvel[:, hinges_y.dofadr],
-        lateral_angles=qpos[:, hinges_x.qposadr],
-        joint_positions=qpos[:, robot.qposadr],
-        joint_velocities=qvel[:, robot.dofadr],
-        joint_commands=q_ref,
-        liquid_force=liquid_force,
-        liquid_torque=liquid_torque,
-        arm_contacts=touching(m, scene.contact_pairs, qpos).sum(axis=1),
-    )
-    every = max(1, round(1.0 / (pose_rate * m.opt.timestep))) if pose_rate > 0 else 0
-    bodies = _body_poses(m, t[::every], qpos[::every]) if every else None
-    return traces, bodies, float((np.abs(torques).max(axis=0) / force_limit).max())
-
-
-def resample(t_in: np.ndarray, values: np.ndarray, t_out: np.ndarray) -> np.ndarray:
-    """Linear interpolation of (T, k) samples to new times."""
-    return np.column_stack([np.interp(t_out, t_in, values[:, j]) for j in range(values.shape[1])])
-
-
-def resample_rotations(t_in: np.ndarray, rotations: np.ndarray, t_out: np.ndarray) -> np.ndarray:
-    """Rotations at new times: elementwise linear interpolation, re-orthonormalised (small steps)."""
-    flat = resample(t_in, rotations.reshape(-1, 9), t_out).reshape(-1, 3, 3)
-    # The nearest rotation (polar factor) by Newton-Schulz steps X <- X (3I - XᵀX)/2, quadratically
-    # convergent; a sample step's deviation from orthogonality is ~(rotation per sample)² ≪ 1.
-    for _ in range(3):
-        flat = flat @ (1.5 * np.eye(3) - 0.5 * np.swapaxes(flat, 1, 2) @ flat)
-    return flat
-
-
-def _body_poses(m: mujoco.MjModel, t: np.ndarray, qpos: np.ndarray) -> BodySamples:
-    """World poses of every body with visual geoms at the sampled joint states (forward kinematics)."""
-    data = mujoco.MjData(m)
-    bodies = sorted({int(b) for b in m.geom_bodyid if b > 0})
-    positions = np.empty((t.size, len(bodies), 3))
-    quaternions = np.empty((t.size, len(bodies), 4))
-    for k, row in enumerate(qpos):
-        data.qpos[:] = row
-        mujoco.mj_kinematics(m, data)
-        positions[k] = data.xpos[bodies]
-        quaternions[k] = data.xquat[bodies]
-    return BodySamples(t=t, bodies=bodies, positions=positions, quaternions=quaternions)

@@ -30,8 +30,9 @@ from sloshtray.control.task.spatial_plan import SpatialPlan
 from sloshtray.defaults import SAMPLE_RATE
 from sloshtray.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
+from sloshtray.sim.episode.feedforward import inverse_dynamics
 from sloshtray.sim.episode.glass_part import GlassOptions
-from sloshtray.sim.episode.run import EpisodeSetup, inverse_dynamics, plan_placement
+from sloshtray.sim.episode.run import EpisodeSetup, plan_placement
 from sloshtray.sim.robot.description import RobotDescription
 from sloshtray.sim.robot.ik_tracker import JointTrajectory
 from sloshtray.sim.robot.workspace import TaskPlacement

@@ -1,0 +1,148 @@
+"""The episode's physics: the arm settled under its payload, then the whole move stepped in C.
+
+:func:`settle` holds the start configuration until the arm has sagged under the payload and the
+pendulums are at rest; :func:`simulate` steps the open-loop servo references through MuJoCo's
+``rollout`` and samples every trace at every physics step (and the bodies' poses for the recording).
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+from mujoco import rollout
+
+from sloshtray.rotations import matrices_from_wxyz
+from sloshtray.sim.episode.contacts import touching
+from sloshtray.sim.episode.glass_part import damping_coefficients
+from sloshtray.sim.episode.metrics import BodySamples, EpisodeTraces, liquid_reaction
+from sloshtray.sim.episode.resampling import resample, resample_rotations
+from sloshtray.sim.episode.scene import Scene
+from sloshtray.sim.robot.ik_tracker import JointTrajectory
+from sloshtray.sim.robot.servo import feedforward_ctrl, servo_gains
+
+# Rest before the move: the arm sags under the payload (servo loops settle in ~0.1 s) and the
+# pendulums, critically damped meanwhile, come to rest: (1 + ωt)e^{−ωt} < 1e-3 for ω_1 t ≥ 10.
+SETTLE_MIN_SECONDS = 0.25
+SETTLE_PERIODS = 10.0  # [1/ω_1]
+SETTLE_DAMPING_RATIO = 1.0  # pendulum damping during the settling only
+
+
+def settle(scene: Scene, q_start: np.ndarray, hold_torque: np.ndarray) -> None:
+    """Hold q_start while the arm sags under the payload and the (damped) pendulums come to rest."""
+    physics, part = scene.physics, scene.part
+    scene.set_joint_positions(q_start)
+    actuators = physics.bind(scene.actuators)
+    kp, _ = servo_gains(physics.model.ptr, actuators.element_id)
+    actuators.ctrl = q_start + hold_torque / kp
+    hinges = physics.bind(part.hinges_y + part.hinges_x)
+    damping = hinges.damping.copy()
+    critical = damping_coefficients(part.model, [SETTLE_DAMPING_RATIO] * part.model.n_pendulums)
+    hinges.damping = np.concatenate([critical, critical])
+    seconds = max(SETTLE_MIN_SECONDS, SETTLE_PERIODS / float(part.model.natural_frequencies.min()))
+    m = physics.model.ptr
+    flags = m.opt.disableflags
+    m.opt.disableflags = flags | mujoco.mjtDisableBit.mjDSBL_SENSOR  # nothing reads them here
+    try:
+        mujoco.mj_step(m, physics.data.ptr, round(seconds / physics.timestep()))
+    finally:
+        m.opt.disableflags = flags
+    hinges.damping = damping
+    physics.data.time = 0.0
+    mujoco.mj_forward(physics.model.ptr, physics.data.ptr)
+
+
+def simulate(
+    scene: Scene,
+    joints: JointTrajectory,
+    torques: np.ndarray,
+    target_positions: np.ndarray,
+    target_rotations: np.ndarray,
+    substeps: int,
+    direction: np.ndarray,
+    pose_rate: float,
+) -> tuple[EpisodeTraces, BodySamples | None, float]:
+    """Step the physics through the joint trajectory and sample everything at every physics step.
+
+    The servo references are known before the run (open loop: the IK samples interpolated to the
+    physics times, with velocity feed-forward), so MuJoCo's ``rollout`` steps the whole episode in C.
+    Row k of every trace is the state at t_k and what MuJoCo computes from it (sensors).
+    """
+    physics, part = scene.physics, scene.part
+    m, d = physics.model.ptr, physics.data.ptr
+    actuator_ids = physics.bind(scene.actuators).element_id
+    kp, kv = servo_gains(m, actuator_ids)
+    steps = (joints.t.size - 1) * substeps
+    rows = steps + 1
+    t = m.opt.timestep * np.arange(rows)
+    q_ref = resample(joints.t, joints.q, t)
+    control = np.zeros((rows, m.nu))
+    qd_ref = resample(joints.t, joints.qd, t)
+    control[:, actuator_ids] = (
+        feedforward_ctrl(kp, kv, q_ref, qd_ref) + resample(joints.t, torques, t) / kp
+    )
+
+    state_spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
+    initial = np.empty(mujoco.mj_stateSize(m, state_spec))
+    mujoco.mj_getState(m, d, initial, state_spec)
+    with rollout.Rollout(nthread=0) as runner:
+        states, sensordata = runner.rollout(m, d, initial, control[None])
+    # state[k] is the state after step k; sensordata[k] was computed from the state before it.
+    states = np.vstack([initial[None], states[0, :-1]])
+    sensordata = sensordata[0]
+    qpos, qvel = states[:, 1 : 1 + m.nq], states[:, 1 + m.nq : 1 + m.nq + m.nv]
+
+    pose = [part.position_sensor, part.orientation_sensor]
+    liquid = [part.com_sensor, part.velocity_sensor, part.angular_momentum_sensor]
+    sensors = physics.bind([*pose, *liquid, *scene.torque_sensors])
+    position, orientation, com, com_velocity, angular_momentum, *servo = (
+        sensordata[:, a : a + n] for a, n in zip(sensors.adr, sensors.dim, strict=True)
+    )
+    robot = physics.bind(scene.joints)
+    hinges_y, hinges_x = physics.bind(part.hinges_y), physics.bind(part.hinges_x)
+    rotation = matrices_from_wxyz(orientation)
+    torques = np.hstack(servo)
+    force_limit = scene.robot.max_torque
+    flange = position - rotation @ (part.tool_rotation.T @ part.tool_position)
+    liquid_force, liquid_torque = liquid_reaction(
+        t,
+        physics.bind(part.liquid).subtreemass,
+        m.opt.gravity,
+        com,
+        com_velocity,
+        angular_momentum,
+        flange,
+    )
+    traces = EpisodeTraces(
+        t=t,
+        direction=np.asarray(direction, dtype=float),
+        container_position=position,
+        container_rotation=rotation,
+        target_position=resample(joints.t, target_positions, t),
+        target_rotation=resample_rotations(joints.t, target_rotations, t),
+        pendulum_angles=qpos[:, hinges_y.qposadr],
+        pendulum_rates=qvel[:, hinges_y.dofadr],
+        lateral_angles=qpos[:, hinges_x.qposadr],
+        joint_positions=qpos[:, robot.qposadr],
+        joint_velocities=qvel[:, robot.dofadr],
+        joint_commands=q_ref,
+        liquid_force=liquid_force,
+        liquid_torque=liquid_torque,
+        arm_contacts=touching(m, scene.contact_pairs, qpos).sum(axis=1),
+    )
+    every = max(1, round(1.0 / (pose_rate * m.opt.timestep))) if pose_rate > 0 else 0
+    bodies = _body_poses(m, t[::every], qpos[::every]) if every else None
+    return traces, bodies, float((np.abs(torques).max(axis=0) / force_limit).max())
+
+
+def _body_poses(m: mujoco.MjModel, t: np.ndarray, qpos: np.ndarray) -> BodySamples:
+    """World poses of every body with visual geoms at the sampled joint states (forward kinematics)."""
+    data = mujoco.MjData(m)
+    bodies = sorted({int(b) for b in m.geom_bodyid if b > 0})
+    positions = np.empty((t.size, len(bodies), 3))
+    quaternions = np.empty((t.size, len(bodies), 4))
+    for k, row in enumerate(qpos):
+        data.qpos[:] = row
+        mujoco.mj_kinematics(m, data)
+        positions[k] = data.xpos[bodies]
+        quaternions[k] = data.xquat[bodies]
+    return BodySamples(t=t, bodies=bodies, positions=positions, quaternions=quaternions)
