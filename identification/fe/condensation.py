@@ -27,6 +27,12 @@ ZERO_EIGENVALUE = (
 )
 
 
+def zero_mode_mask(eigenvalues: np.ndarray) -> np.ndarray:
+    """Mask of the zero-frequency (constant-pressure) modes among ``eigenvalues``: below
+    :data:`ZERO_EIGENVALUE` of the largest, present when no DOF is constrained."""
+    return eigenvalues < ZERO_EIGENVALUE * float(np.abs(eigenvalues).max())
+
+
 @dataclass(frozen=True)
 class SurfaceCondensation:
     """Surface eigenpairs and the interior factorisation of one FE model; see the module docstring."""
@@ -56,7 +62,7 @@ class SurfaceCondensation:
     @property
     def zero_modes(self) -> np.ndarray:
         """Mask of the zero-frequency (constant-pressure) modes, present when no DOF is constrained."""
-        return self.eigenvalues < ZERO_EIGENVALUE * float(np.abs(self.eigenvalues).max())
+        return zero_mode_mask(self.eigenvalues)
 
     def _split(self, vectors: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(K_II⁻¹ v_I, v_S − K_SI K_II⁻¹ v_I) for the columns of ``vectors`` (DOFs, k)."""

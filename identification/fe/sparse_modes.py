@@ -26,7 +26,7 @@ from scipy.sparse import csr_matrix
 from scipy.sparse.linalg import LinearOperator, SuperLU, eigsh
 
 from sloshtray.errors import SloshtrayError
-from sloshtray.identification.fe.condensation import ZERO_EIGENVALUE, symmetric_lu
+from sloshtray.identification.fe.condensation import symmetric_lu, zero_mode_mask
 
 _SHIFT = 1e-2
 """σ = −_SHIFT / L with L the free surface's size √(∫ dΓ): below the lowest sloshing mode (λ_1 L ~ 1-3),
@@ -115,7 +115,7 @@ class SparseModalBasis:
     @property
     def zero_modes(self) -> np.ndarray:
         """Mask of the zero-frequency (constant-pressure) modes."""
-        return self.eigenvalues < ZERO_EIGENVALUE * float(np.abs(self.eigenvalues).max())
+        return zero_mode_mask(self.eigenvalues)
 
     @property
     def modes(self) -> np.ndarray:
