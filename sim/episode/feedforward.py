@@ -16,11 +16,7 @@ from sloshtray.sim.episode.resampling import resample
 from sloshtray.sim.episode.scene import Scene
 from sloshtray.sim.robot.ik_tracker import JointTrajectory
 
-_INVERSE_DYNAMICS_OFF = (
-    mujoco.mjtDisableBit.mjDSBL_CONTACT
-    | mujoco.mjtDisableBit.mjDSBL_CONSTRAINT
-    | mujoco.mjtDisableBit.mjDSBL_SENSOR
-)
+_INVERSE_DYNAMICS_OFF = mujoco.mjtDisableBit.mjDSBL_CONSTRAINT | mujoco.mjtDisableBit.mjDSBL_SENSOR
 
 
 def inverse_dynamics(
@@ -58,9 +54,9 @@ def inverse_dynamics(
         & np.all(qvel[1:] == qvel[:-1], axis=1)
         & np.all(qacc[1:] == qacc[:-1], axis=1)
     )
-    # One mj_inverse per distinct sample, with collision detection, constraints and sensors off:
-    # the reference motion touches nothing (the episode's contact sensor checks it), so they add
-    # nothing to the torques and cost 40 % of the call.
+    # One mj_inverse per distinct sample, with constraints and sensors off (the scene has no
+    # collision detection): the reference motion touches nothing (the contact check after the
+    # rollout confirms it), so they add nothing to the torques.
     distinct = np.flatnonzero(~repeated)
     forces = np.empty((distinct.size, 2, m.nv))
     flags = m.opt.disableflags
@@ -77,8 +73,8 @@ def inverse_dynamics(
         m.opt.disableflags = flags
     # A repeated sample takes the last distinct sample's torques.
     rows = np.cumsum(~repeated) - 1
-    torques, link_weights = forces[rows][:, 0, robot_v], forces[rows][:, 1, robot_v]
-    return torques, link_weights
+    robot_forces = forces[rows][:, :, robot_v]
+    return robot_forces[:, 0], robot_forces[:, 1]
 
 
 def planned_hinges(trajectory: Trajectory | SpatialTrajectory) -> tuple[np.ndarray, np.ndarray]:
