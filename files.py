@@ -240,7 +240,7 @@ def versioned(record: Mapping[str, Any], schema: str) -> dict[str, Any]:
     from sloshtray.units import units_of
 
     body = {key: value for key, value in record.items() if key != "units"}
-    units = record.get("units", units_of(body))
+    units = record["units"] if "units" in record else units_of(body)
     return {"schema": schema, "sloshtray_version": __version__, "units": units, **body}
 
 

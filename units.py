@@ -111,7 +111,8 @@ def numbers(value: Any, name: str = "", path: str = "") -> Iterator[tuple[str, s
 def units_of(record: Mapping[str, Any]) -> dict[str, Any]:
     """The ``units`` object of a record: the patterns of :data:`FIELD_UNITS` its numbers match, in
     the table's order."""
-    used = {pattern_of(name, path) for name, path in numbers(dict(record))}
+    fields = set(numbers(dict(record)))  # each distinct field matched once, not each number
+    used = {pattern_of(name, path) for name, path in fields}
     return {pattern: unit for pattern, unit in FIELD_UNITS.items() if pattern in used}
 
 
