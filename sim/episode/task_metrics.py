@@ -94,9 +94,7 @@ def task_record(
     angles, rates = axis_states(traces)
     swing = np.hypot(*(amplitude(angles[..., a], rates[..., a], omega) for a in range(2)))
     peak, residual = peak_and_residual(traces.t, swing, duration, period)
-    eta = np.hypot(*np.moveaxis(axis_elevations(model, traces), -1, 0)).max(axis=1)
-    peak_eta, residual_eta = peak_and_residual(traces.t, eta, duration, period)
-    linear, _, _ = sampled_motion.sampled_response(
+    linear, _, force = sampled_motion.sampled_response(
         model,
         traces.t,
         traces.container_position,
@@ -104,6 +102,8 @@ def task_record(
         damping_ratios,
         initial=np.stack([angles[0], rates[0]], axis=1),
     )
+    eta = sampled_motion.wall_elevation(model, angles, force)  # f' as the linear model takes it
+    peak_eta, residual_eta = peak_and_residual(traces.t, eta, duration, period)
     axis = traces.container_rotation[:, :, 2]
     return TaskMetrics(
         task=summary["task"],
