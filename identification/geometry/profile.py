@@ -255,4 +255,6 @@ def _validated_pieces(points: bytes, count: int, smooth: bool) -> tuple[np.ndarr
     else:
         pieces = _smooth_pieces(pts.copy())
     Profile(pieces)._check_curve()
+    for piece in pieces:  # shared by every Profile of these points: nobody may change them
+        piece.flags.writeable = False
     return pieces
