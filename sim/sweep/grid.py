@@ -17,6 +17,10 @@ MAX_LIST_LENGTH = 10_000
 MAX_POINTS = 100_000
 """Points one sweep may have: at a plan's ~0.1 s each, a day of one core."""
 
+MAX_LENGTH = 1e3
+"""[m] The largest distance or pivot height a sweep takes: far beyond any arm, and finite in the
+CSV's mm."""
+
 
 @dataclass(frozen=True)
 class SweepPoint:
@@ -110,6 +114,13 @@ def sweep_points(
         list(dict.fromkeys(values))
         for values in (tray_masses, durations, distances, pivot_heights, methods)
     )
+    for option, values in (("--distance", distances), ("--pivot-height", pivot_heights)):
+        for value in values:
+            if not abs(value) <= MAX_LENGTH:
+                raise InputError(
+                    f"The option {option} lists {value:g} m; a sweep's lengths lie within "
+                    f"±{MAX_LENGTH:g} m."
+                )
     count = len(tray_masses) * len(durations) * len(distances) * len(pivot_heights) * len(methods)
     if count > MAX_POINTS:
         raise InputError(
