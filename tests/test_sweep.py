@@ -58,6 +58,9 @@ def test_list_syntax():
     assert parse_number_list("1:2:3", "--duration") == [1.0, 1.5, 2.0]
     with pytest.raises(InputError, match=r"--duration.*'1:2'"):
         parse_number_list("1:2", "--duration")
+    with pytest.raises(InputError, match=r"--tray-mass lists -1.0; its values must be positive"):
+        parse_number_list("0.1,-1", "--tray-mass", positive=True)
+    assert parse_number_list("-0.2,0.2", "--distance") == [-0.2, 0.2]
 
 
 def test_plan_only_sweep_writes_one_row_per_point_with_the_planner_numbers(model, tmp_path):

@@ -88,10 +88,10 @@ def run(args: argparse.Namespace) -> int:
         task_path, distances = _task_sweep(args)
         methods = SPATIAL_METHODS
     points = sweep_points(
-        parse_number_list(args.tray_mass, "--tray-mass"),
-        parse_number_list(args.duration, "--duration"),
+        parse_number_list(args.tray_mass, "--tray-mass", positive=True),
+        parse_number_list(args.duration, "--duration", positive=True),
         distances,
-        parse_number_list(args.pivot_height, "--pivot-height"),
+        parse_number_list(args.pivot_height, "--pivot-height", positive=True),
         parse_method_list(args.method, methods),
     )
     model = load_model(args.model, n_pendulums=args.pendulums)

@@ -61,8 +61,12 @@ def format_value(value: float | str) -> str:
     return repr(float(value)) if not isinstance(value, str) else value
 
 
-def parse_number_list(text: str, option: str) -> list[float]:
-    """`0.1,0.3,1` or `start:stop:count` (count points, both ends included) -> floats."""
+def parse_number_list(text: str, option: str, *, positive: bool = False) -> list[float]:
+    """`0.1,0.3,1` or `start:stop:count` (count points, both ends included) -> floats.
+
+    With `positive`, a value at or below zero (a negative tray mass, say) is refused before any point
+    is computed, rather than recorded as a failed row.
+    """
     text = text.strip()
     try:
         if ":" in text:
@@ -85,6 +89,12 @@ def parse_number_list(text: str, option: str) -> list[float]:
         )
     if not values:
         raise InputError(f"The option {option} lists no value.")
+    if positive:
+        for value in values:
+            if value <= 0.0:
+                raise InputError(
+                    f"The option {option} lists {value!r}; its values must be positive."
+                )
     return values
 
 
