@@ -19,6 +19,7 @@ import rerun as rr
 
 from sloshtray.identification.model_source import load_model
 from sloshtray.sim.cli import main
+from sloshtray.sim.recording.live import serve
 from sloshtray.sim.robot.description import load_robot
 
 JOINT_NAMES = load_robot().joints
@@ -34,7 +35,7 @@ def run(tmp_path_factory):
     folder = tmp_path_factory.mktemp("episode")
     rrd, record = folder / "martini.rrd", folder / "martini.json"
     server = rr.RecordingStream("sloshtray-test-viewer")
-    url = server.serve_grpc(grpc_port=_free_port())
+    url = serve(server, grpc_port=_free_port())
     words = ["episode", "martini", "--rrd", str(rrd), "--json", str(record), "--connect", url]
     status = main(words)
     server.disconnect()

@@ -2,8 +2,9 @@
 
 rerun's own ``rr.script_add_args`` needs rerun when the parser is built, which would make every
 ``--help`` import it; these are the same options declared by hand (light), mapped when the recording
-is logged to rerun 0.46's calls: ``RecordingStream.connect_grpc(url)``, ``.serve_grpc()`` (a gRPC
-server this process hosts until Ctrl-C) and ``.spawn()`` (a viewer process, ``rerun`` on the PATH).
+is logged to rerun's calls: ``RecordingStream.connect_grpc(url)``, ``.serve_relay()`` (a gRPC
+server this process hosts until Ctrl-C; ``.serve_grpc()`` before rerun 0.47) and ``.spawn()`` (a
+viewer process, ``rerun`` on the PATH).
 They exclude each other and go with ``--rrd FILE``, which stays the default, headless output.
 """
 
@@ -24,8 +25,10 @@ if TYPE_CHECKING:
     import rerun.blueprint as rrb
 
 DEFAULT_URL = "rerun+http://127.0.0.1:9876/proxy"
-"""rerun's default gRPC address (a viewer started with ``rerun`` listens there)."""
+"""rerun's default gRPC address (a viewer started with ``rerun`` listens there; rerun 0.47 names the
+path ``/relay`` and still accepts ``/proxy``, the only name before it)."""
 _SCHEMES = ("rerun://", "rerun+http://", "rerun+https://")
+_PATHS = ("/proxy", "/relay")
 _FLAGS = {
     "--serve": "host the recording on a gRPC server for a viewer to open, until Ctrl-C",
     "--spawn": "start a rerun viewer and stream the recording to it",
@@ -44,7 +47,7 @@ class LiveViewer:
         if self.mode == "connect":
             rec.connect_grpc(self.url, default_blueprint=blueprint)
         elif self.mode == "serve":
-            url = rec.serve_grpc(default_blueprint=blueprint)
+            url = serve(rec, default_blueprint=blueprint)
             print(f"serving the recording at {url} (open it with `rerun {url}`)", file=sys.stderr)
         else:
             rec.spawn(default_blueprint=blueprint)
@@ -82,9 +85,9 @@ def _check_reachable(url: str) -> None:
     """A rerun gRPC URL with something listening at its address (checked before any work: rerun
     itself finds out only when it flushes, after the episode, 7 s later)."""
     parts = urlsplit(url)
-    if not (url.startswith(_SCHEMES) and parts.path == "/proxy" and parts.hostname):
+    if not (url.startswith(_SCHEMES) and parts.path in _PATHS and parts.hostname):
         raise InputError(
-            f"--connect {url!r} is not a rerun gRPC URL (rerun+http://HOST:PORT/proxy)."
+            f"--connect {url!r} is not a rerun gRPC URL (rerun+http://HOST:PORT/proxy or /relay)."
         )
     port = parts.port or (443 if parts.scheme == "rerun+https" else 9876)
     try:
@@ -93,6 +96,12 @@ def _check_reachable(url: str) -> None:
         raise InputError(
             f"--connect {url!r}: no rerun viewer answers there; start one (`rerun`) or use --spawn."
         ) from None
+
+
+def serve(rec: rr.RecordingStream, **options: object) -> str:
+    """Host ``rec`` on a gRPC server in this process; its URL (``serve_relay``, rerun 0.47's name for
+    ``serve_grpc``, where it exists)."""
+    return (getattr(rec, "serve_relay", None) or rec.serve_grpc)(**options)
 
 
 def serve_until_interrupted(live: LiveViewer | None, rec: rr.RecordingStream | None) -> None:
