@@ -93,7 +93,7 @@ def given_timing_plan(
         [rotvec[:, 1], -rotvec[:, 0]], axis=-1
     )  # towards (φ_x, φ_y): jets.tilt_rotation
     origin = _jet(positions, step)
-    angles, rates, force = sampled_response(model, t, positions, rotations)
+    angles, rates, force = sampled_response(model, t, positions, rotations, tilt=tilt_rotation)
     trajectory = SpatialTrajectory(
         t=t,
         origin=origin,

@@ -40,19 +40,17 @@ def tilt_frames(rotation: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return tilt, np.arctan2(yawed[:, 1, 0], yawed[:, 0, 0])
 
 
-def specific_force(
-    t: np.ndarray, positions: np.ndarray, rotations: np.ndarray, g: float
-) -> np.ndarray:
-    """f' (T, 3) [m/s²] in the tilt frame, from sampled positions (second differences)."""
+def specific_force(t: np.ndarray, positions: np.ndarray, tilt: np.ndarray, g: float) -> np.ndarray:
+    """f' (T, 3) [m/s²] in the tilt frames R_t (T, 3, 3) (:func:`tilt_frames`), from sampled
+    positions (second differences)."""
     acceleration = second_difference(positions, t)
     acceleration[:, 2] += g
-    tilt, _ = tilt_frames(rotations)
     return np.einsum("tji,tj->ti", tilt, acceleration)
 
 
-def tilt_angular_acceleration(t: np.ndarray, rotations: np.ndarray) -> np.ndarray:
-    """Ω̇ (T, 3) [rad/s²] of the tilt frame, in it: the body rate vee(R_tᵀ Ṙ_t), differentiated."""
-    tilt, _ = tilt_frames(rotations)
+def tilt_angular_acceleration(t: np.ndarray, tilt: np.ndarray) -> np.ndarray:
+    """Ω̇ (T, 3) [rad/s²] of the tilt frames R_t (T, 3, 3), in them: the body rate vee(R_tᵀ Ṙ_t),
+    differentiated."""
     rate = np.gradient(tilt, t, axis=0)
     skew = np.einsum("tji,tjk->tik", tilt, rate)
     omega = 0.5 * np.column_stack(
@@ -72,14 +70,18 @@ def sampled_response(
     rotations: npt.ArrayLike,
     damping_ratios: npt.ArrayLike | None = None,
     initial: np.ndarray | None = None,
+    tilt: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The pendulums of both axes (angles and rates (T, N, 2), tilt frame) under the sampled motion
     (uniform t (T,), positions (T, 3), rotations (T, 3, 3)), from rest or ``initial`` (N, 2, 2): rows
-    [φ, φ̇] per pendulum and axis; and f' (T, 3)."""
+    [φ, φ̇] per pendulum and axis; and f' (T, 3). ``tilt``: the rotations' tilt frames, when the
+    caller has them (:func:`tilt_frames`)."""
     t = np.asarray(t, dtype=float)
-    positions, rotations = np.asarray(positions, float), np.asarray(rotations, float)
-    force = specific_force(t, positions, rotations, model.g)
-    spin = tilt_angular_acceleration(t, rotations)
+    positions = np.asarray(positions, float)
+    if tilt is None:
+        tilt, _ = tilt_frames(np.asarray(rotations, float))
+    force = specific_force(t, positions, tilt, model.g)
+    spin = tilt_angular_acceleration(t, tilt)
     pitch_acceleration = (spin[:, 1], -spin[:, 0])
     n = model.n_pendulums
     zeta = np.zeros(n) if damping_ratios is None else np.asarray(damping_ratios, float).reshape(n)

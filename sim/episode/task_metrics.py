@@ -38,9 +38,8 @@ class TaskMetrics(dict):
 
 def specific_force(traces: EpisodeTraces, g: float) -> np.ndarray:
     """f' (T, 3) [m/s²] in the tilt frame, from MuJoCo's container motion (second differences)."""
-    return sampled_motion.specific_force(
-        traces.t, traces.container_position, traces.container_rotation, g
-    )
+    tilt, _ = sampled_motion.tilt_frames(traces.container_rotation)
+    return sampled_motion.specific_force(traces.t, traces.container_position, tilt, g)
 
 
 def axis_states(traces: EpisodeTraces) -> tuple[np.ndarray, np.ndarray]:
