@@ -18,6 +18,7 @@ This is independent of the planner's algebra: it only needs the pendulum paramet
 from __future__ import annotations
 
 import functools
+from collections.abc import Callable
 
 import numpy as np
 import numpy.typing as npt
@@ -25,7 +26,7 @@ from scipy.linalg import expm
 from scipy.linalg.lapack import dtbtrs
 
 from sloshtray.errors import InputError
-from sloshtray.identification.pendulum_model import PendulumModel
+from sloshtray.identification.pendulum_model import Pendulum, PendulumModel
 
 _UNIFORM_TOLERANCE = 1e-9  # relative spread of the time steps below which the sampling is uniform
 
@@ -153,22 +154,29 @@ def pendulum_response(
     n = model.n_pendulums
     zeta = np.zeros(n) if damping_ratios is None else np.asarray(damping_ratios, float).reshape(n)
     x0 = np.zeros((n, 2)) if initial is None else np.asarray(initial, float).reshape(n, 2)
-    angles, rates = np.empty((t.size, n)), np.empty((t.size, n))
-    for i, (p, omega) in enumerate(zip(model.pendulums, model.natural_frequencies, strict=True)):
 
-        def drive(force: np.ndarray, phidd: np.ndarray, p=p) -> np.ndarray:
-            return (force - p.mass_depth * phidd) / p.l
+    def respond(i: int, pendulum: Pendulum, omega: float) -> np.ndarray:
+        rate = None if rates_in is None else pendulum_drive(pendulum, *rates_in)
+        drive = pendulum_drive(pendulum, *signals)
+        return oscillator_response(t, omega, drive, rate, float(zeta[i]), x0[i])
 
-        states = oscillator_response(
-            t,
-            float(omega),
-            drive(*signals),
-            None if rates_in is None else drive(*rates_in),
-            float(zeta[i]),
-            x0[i],
-        )
-        angles[:, i], rates[:, i] = states[:, 0], states[:, 1]
-    return angles, rates
+    states = each_pendulum(model, respond)
+    return states[..., 0].copy(), states[..., 1].copy()
+
+
+def pendulum_drive(
+    pendulum: Pendulum, specific_force: np.ndarray, pitch_acceleration: np.ndarray
+) -> np.ndarray:
+    """u_i = (f − D_i φ̈)/l_i [rad/s²] of (8c) (or its rate, from the rates of f and φ̈)."""
+    return (specific_force - pendulum.mass_depth * pitch_acceleration) / pendulum.l
+
+
+def each_pendulum(
+    model: PendulumModel, respond: Callable[[int, Pendulum, float], np.ndarray]
+) -> np.ndarray:
+    """``respond(i, pendulum, ω_i)`` (T, ...) of every pendulum of ``model``, stacked: (T, N, ...)."""
+    pairs = zip(model.pendulums, model.natural_frequencies, strict=True)
+    return np.stack([respond(i, p, float(omega)) for i, (p, omega) in enumerate(pairs)], axis=1)
 
 
 def oscillator_response(

@@ -16,8 +16,9 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
+from sloshtray.control.pendulum_response import each_pendulum, pendulum_drive
 from sloshtray.control.task.vertical_check import varying_stiffness_response
-from sloshtray.identification.pendulum_model import PendulumModel
+from sloshtray.identification.pendulum_model import Pendulum, PendulumModel
 from sloshtray.rotations import tilt_rotations_world_container
 
 
@@ -85,20 +86,26 @@ def sampled_response(
     pitch_acceleration = (spin[:, 1], -spin[:, 0])
     n = model.n_pendulums
     zeta = np.zeros(n) if damping_ratios is None else np.asarray(damping_ratios, float).reshape(n)
-    states = np.zeros((t.size, n, 2, 2))  # [φ, φ̇] per pendulum and axis
-    for i, (p, omega) in enumerate(zip(model.pendulums, model.natural_frequencies, strict=True)):
-        for a in range(2):
-            states[:, i, a] = varying_stiffness_response(
+
+    def respond(i: int, pendulum: Pendulum, omega: float) -> np.ndarray:
+        """[φ, φ̇] (T, 2, 2) of the pendulum on each axis."""
+        axes = [
+            varying_stiffness_response(
                 t,
                 t.size - 1,
-                float(omega),
+                omega,
                 force[:, 2] / model.g,
                 None,
-                (force[:, a] - p.mass_depth * pitch_acceleration[a]) / p.l,
+                pendulum_drive(pendulum, force[:, a], pitch_acceleration[a]),
                 None,
                 zeta=float(zeta[i]),
                 initial=None if initial is None else initial[i, :, a],
             )
+            for a in range(2)
+        ]
+        return np.stack(axes, axis=1)
+
+    states = each_pendulum(model, respond)  # (T, N, 2, 2): [φ, φ̇] per pendulum and axis
     return states[..., 0], states[..., 1], force
 
 

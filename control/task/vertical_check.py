@@ -20,9 +20,9 @@ import math
 
 import numpy as np
 
-from sloshtray.control.pendulum_response import oscillator_response
+from sloshtray.control.pendulum_response import each_pendulum, oscillator_response, pendulum_drive
 from sloshtray.errors import SloshtrayError
-from sloshtray.identification.pendulum_model import PendulumModel
+from sloshtray.identification.pendulum_model import Pendulum, PendulumModel
 
 MAX_SWEEPS = 400
 TOLERANCE = 1e-10  # relative change of the response between two sweeps
@@ -86,19 +86,18 @@ def linear_check_with_vertical(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Angles and rates (T, N) under f_x' (T,), the pitch (4, T) and the axial specific force f_z' (T,)."""
     g = model.g
-    angles, rates = np.zeros((t.size, model.n_pendulums)), np.zeros((t.size, model.n_pendulums))
-    for i, (pendulum, omega) in enumerate(
-        zip(model.pendulums, model.natural_frequencies, strict=True)
-    ):
-        drive = (force - pendulum.mass_depth * pitch[2]) / pendulum.l
-        drive_rate = (force_rate - pendulum.mass_depth * pitch[3]) / pendulum.l
+
+    def respond(i: int, pendulum: Pendulum, omega: float) -> np.ndarray:
+        drive = pendulum_drive(pendulum, force, pitch[2])
+        drive_rate = pendulum_drive(pendulum, force_rate, pitch[3])
         try:
-            states = varying_stiffness_response(
-                t, end, float(omega), axial / g, axial_rate / g, drive, drive_rate
+            return varying_stiffness_response(
+                t, end, omega, axial / g, axial_rate / g, drive, drive_rate
             )
         except SloshtrayError:
             raise SloshtrayError(
                 f"The linear check with the vertical term did not converge for pendulum {i + 1}."
             ) from None
-        angles[:, i], rates[:, i] = states[:, 0], states[:, 1]
-    return angles, rates
+
+    states = each_pendulum(model, respond)
+    return states[..., 0].copy(), states[..., 1].copy()
