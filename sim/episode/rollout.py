@@ -3,6 +3,10 @@
 :func:`settle` holds the start configuration until the arm has sagged under the payload and the
 pendulums are at rest; :func:`simulate` steps the open-loop servo references through MuJoCo's
 ``rollout`` and samples every trace at every physics step (and the bodies' poses for the recording).
+
+MuJoCo holds a step's control over the whole step; :func:`reference_times` says at which instants
+of the step each part of the servo reference is sampled so that the integrator follows it to second
+order in the step h.
 """
 
 from __future__ import annotations
@@ -51,6 +55,19 @@ def settle(scene: Scene, q_start: np.ndarray, hold_torque: np.ndarray) -> None:
     mujoco.mj_forward(physics.model.ptr, physics.data.ptr)
 
 
+def reference_times(t: np.ndarray, integrator: int) -> np.ndarray:
+    """Times (T,) [s] at which the servo reference of the steps starting at t (uniform) is sampled.
+
+    MuJoCo holds step k's control over [t_k, t_k + h]. RK4 evaluates the dynamics across the step,
+    so the reference at its midpoint t_k + h/2 is the second-order sample (at t_k the arm lags the
+    target by h/2: 0.38 mm on the Martini move at 1 kHz). The semi-implicit Euler steps
+    (``implicitfast``, the robots' own) keep the reference at t_k, as they always had.
+    """
+    if integrator == mujoco.mjtIntegrator.mjINT_RK4:
+        return t + 0.5 * (t[1] - t[0])
+    return t
+
+
 def simulate(
     scene: Scene,
     joints: JointTrajectory,
@@ -60,11 +77,13 @@ def simulate(
     substeps: int,
     direction: np.ndarray,
     pose_rate: float,
+    integrator: int | None = None,
 ) -> tuple[EpisodeTraces, BodySamples | None, float]:
     """Step the physics through the joint trajectory and sample everything at every physics step.
 
     The servo references are known before the run (open loop: the IK samples interpolated to the
-    physics times, with velocity feed-forward), so MuJoCo's ``rollout`` steps the whole episode in C.
+    physics times, with velocity feed-forward), so MuJoCo's ``rollout`` steps the whole episode in C,
+    with ``integrator`` (a ``mujoco.mjtIntegrator``; default: the scene's own).
     Row k of every trace is the state at t_k and what MuJoCo computes from it (sensors).
     """
     physics, part = scene.physics, scene.part
@@ -74,18 +93,25 @@ def simulate(
     steps = (joints.t.size - 1) * substeps
     rows = steps + 1
     t = m.opt.timestep * np.arange(rows)
-    q_ref = resample(joints.t, joints.q, t)
+    own = int(m.opt.integrator)
+    integrator = own if integrator is None else int(integrator)
+    q_ref = resample(joints.t, joints.q, t)  # the reference at each step's start, as the traces
+    servo_ctrl = _servo_ctrl(joints, torques, kp, kv, t, q_ref)
+    sampled = reference_times(t, integrator)
     control = np.zeros((rows, m.nu))
-    qd_ref = resample(joints.t, joints.qd, t)
     control[:, actuator_ids] = (
-        feedforward_ctrl(kp, kv, q_ref, qd_ref) + resample(joints.t, torques, t) / kp
+        servo_ctrl if sampled is t else _servo_ctrl(joints, torques, kp, kv, sampled)
     )
 
     state_spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
     initial = np.empty(mujoco.mj_stateSize(m, state_spec))
     mujoco.mj_getState(m, d, initial, state_spec)
-    with rollout.Rollout(nthread=0) as runner:
-        states, sensordata = runner.rollout(m, d, initial, control[None])
+    m.opt.integrator = integrator
+    try:
+        with rollout.Rollout(nthread=0) as runner:
+            states, sensordata = runner.rollout(m, d, initial, control[None])
+    finally:
+        m.opt.integrator = own
     # state[k] is the state after step k; sensordata[k] was computed from the state before it.
     states = np.vstack([initial[None], states[0, :-1]])
     sensordata = sensordata[0]
@@ -100,8 +126,10 @@ def simulate(
     robot = physics.bind(scene.joints)
     hinges_y, hinges_x = physics.bind(part.hinges_y), physics.bind(part.hinges_x)
     rotation = matrices_from_wxyz(orientation)
-    torques = np.hstack(servo)
     force_limit = scene.robot.max_torque
+    torques = _torques_at_reference(
+        np.hstack(servo), kp * (control[:, actuator_ids] - servo_ctrl), force_limit
+    )
     flange = position - rotation @ (part.tool_rotation.T @ part.tool_position)
     liquid_force, liquid_torque = liquid_reaction(
         t,
@@ -132,6 +160,29 @@ def simulate(
     every = max(1, round(1.0 / (pose_rate * m.opt.timestep))) if pose_rate > 0 else 0
     bodies = _body_poses(m, t[::every], qpos[::every]) if every else None
     return traces, bodies, float((np.abs(torques).max(axis=0) / force_limit).max())
+
+
+def _torques_at_reference(sensed: np.ndarray, offset: np.ndarray, limit: np.ndarray) -> np.ndarray:
+    """Joint torques (T, n) [N m] of the servo at t_k with the reference at t_k: the sensed torque
+    (the state at t_k under the step's command) less ``offset``, kp times the command's lead over the
+    reference at t_k (none but for RK4's mid-step command); a torque sensed at its limit stays there
+    (the servo clipped it)."""
+    return np.where(np.abs(sensed) >= limit, sensed, sensed - offset)
+
+
+def _servo_ctrl(
+    joints: JointTrajectory,
+    torques: np.ndarray,
+    kp: np.ndarray,
+    kv: np.ndarray,
+    t: np.ndarray,
+    q_ref: np.ndarray | None = None,
+) -> np.ndarray:
+    """Servo commands (T, n) [rad] of the reference at times t: the angles with velocity and torque
+    feed-forward (``q_ref``: the angles at t, when already resampled)."""
+    q = resample(joints.t, joints.q, t) if q_ref is None else q_ref
+    qd = resample(joints.t, joints.qd, t)
+    return feedforward_ctrl(kp, kv, q, qd) + resample(joints.t, torques, t) / kp
 
 
 def _body_poses(m: mujoco.MjModel, t: np.ndarray, qpos: np.ndarray) -> BodySamples:

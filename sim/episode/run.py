@@ -62,15 +62,38 @@ BYTES_PER_PHYSICS_STEP = 1200
 the traces, the contact check (tracemalloc: 1110 B per step for the three-pendulum Martini episode)."""
 
 
+TASK_INTEGRATOR = "RK4"
+"""MuJoCo's integrator for the episode of a task (a :class:`SpatialPlan`). The robots' own,
+``implicitfast`` (semi-implicit Euler), evaluates the Coriolis and centripetal forces at the step's
+start velocity, v(t − h/2): an O(h) error in the liquid's forcing, exactly opposite to the fully
+implicit step's. A task's bends and turns make those forces large and fast (the L path's 79 mm bend:
+0.046 of its 0.068 mm residual at 1 kHz); RK4 is 4th order at 3-4x the physics' cost. The straight
+line keeps ``implicitfast`` for speed (its error, 0.006 mm, is 1/8 of the 0.05 mm bar)."""
+
+
 @dataclass(frozen=True)
 class EpisodeOptions:
-    """Physics rate [Hz], per-mode damping ratios, glass geometry, recording rate of the 3-D poses."""
+    """Physics rate [Hz], per-mode damping ratios, glass geometry, recording rate of the 3-D poses,
+    MuJoCo integrator (None: :data:`TASK_INTEGRATOR` for a task, the robot's own otherwise)."""
 
     physics_rate: float = PHYSICS_RATE
     damping_ratios: tuple[float, ...] | None = None
     glass: GlassOptions = field(default_factory=GlassOptions)
     pose_rate: float = 50.0  # [Hz] body poses kept for the 3-D recording (0: none)
     torque_feedforward: bool = True  # model-based servo feed-forward (see payload_feedforward)
+    integrator: str | None = None  # "RK4", "implicitfast", "implicit", "Euler" (MJCF names)
+
+    def integrator_of(self, plan: Plan | SpatialPlan) -> int | None:
+        """The ``mujoco.mjtIntegrator`` the episode of ``plan`` steps with (None: the robot's own)."""
+        name = self.integrator or (TASK_INTEGRATOR if isinstance(plan, SpatialPlan) else None)
+        if name is None:
+            return None
+        member = mujoco.mjtIntegrator.__members__.get("mjINT_" + name.upper())
+        if member is None or name.upper() == "DISCRETE":
+            raise InputError(
+                f"The integrator must be RK4, implicitfast, implicit or Euler, not {name!r}."
+            )
+        return int(member)
 
 
 @dataclass(frozen=True)
@@ -236,6 +259,7 @@ def run_episode(
     trajectory (an exported file read back).
     """
     options = options or EpisodeOptions()
+    integrator = options.integrator_of(plan)
     trajectory = plan.trajectory
     placement = placement or plan_placement(plan, robot)
     wall_start = time.perf_counter()
@@ -273,6 +297,7 @@ def run_episode(
         substeps,
         np.array([1.0, 0.0, 0.0]) if placement is None else placement.direction,
         options.pose_rate,
+        integrator,
     )
     physics_seconds = time.perf_counter() - physics_start
 
