@@ -299,6 +299,7 @@ def plan_maneuver(
     direction: npt.ArrayLike = (1.0, 0.0),
     sample_rate: float = SAMPLE_RATE,
     hold: float | None = None,
+    plan_design: Design | None = None,
 ) -> Plan:
     """Plan a rest-to-rest move of ``distance`` [m] in ``duration`` [s] by ``method`` (see maneuvers).
 
@@ -306,6 +307,8 @@ def plan_maneuver(
     is the number of pendulums the controller knows (and sets the polynomial order 4N' + 5 for every
     method); ``sample_rate`` [Hz] of the samples (the episode's control rate); ``hold`` [s] of
     rest appended after the move, default the residual window (three first-mode periods).
+    ``plan_design``: :func:`design` of this model, method, tray and modes made before (a sweep
+    reuses it across durations), default made here.
     """
     _positive("distance", distance, "m")
     _positive("duration", duration, "s")
@@ -318,7 +321,8 @@ def plan_maneuver(
         f"A plan of {duration:g} s and a {hold:g} s hold at {sample_rate:g} Hz ({samples:.3g} samples)",
         samples * BYTES_PER_SAMPLE,
     )
-    plan_design = design(model, method, tray_mass, pivot_height, control_modes)
+    if plan_design is None:
+        plan_design = design(model, method, tray_mass, pivot_height, control_modes)
     unit = _unit_direction(direction)
     return _plan_from_design(
         model, plan_design, distance, duration, unit, sample_rate, hold, tray_mass

@@ -14,7 +14,7 @@ The planner's x_P, φ (and derivatives) are the coordinates of the linearised de
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -27,6 +27,11 @@ from sloshtray.rotations import rotations_about
 CSV_COLUMNS = ("t", "x_P", "xd_P", "xdd_P", "phi", "phid", "phidd", "x_O", "z_O")
 """The columns ``read_csv`` needs (``write_csv`` writes them, with the pendulum angles phi_i)."""
 CSV_SCHEMA = "sloshtray.trajectory/1"  # the first of the csv_header lines write_csv writes
+_SAMPLED = (
+    "t", "x_P", "xd_P", "xdd_P", "xddd_P", "phi", "phid", "phidd", "phiddd",
+    "x_O", "xd_O", "xdd_O", "xddd_O", "angles", "angle_rates",
+)  # fmt: skip
+"""The fields of a :class:`Trajectory` with one row per sample."""
 _UNIFORM_STEP = (
     1e-6  # relative deviation of a time step from the mean beyond which t is not uniform
 )
@@ -56,6 +61,15 @@ class Trajectory:
     duration: float  # end of the move [s]
     hold: float  # settle time appended after the move [s]
     method: str
+
+    def with_hold(self, hold: float) -> Trajectory:
+        """The same plan with only ``hold`` [s] of its rest after the move (the samples up to the
+        nearest one, at most the whole hold): e.g. for a simulation that ends sooner."""
+        end = int(np.searchsorted(self.t, self.duration))  # the end sample: t[end] = duration
+        step = float(self.t[1] - self.t[0])
+        rows = min(self.t.size, end + 1 + round(hold / step))
+        fields = {name: getattr(self, name)[:rows] for name in _SAMPLED}
+        return replace(self, **fields, hold=float(fields["t"][-1] - self.duration))
 
     @property
     def _axis(self) -> np.ndarray:

@@ -83,8 +83,11 @@ def test_sim_sweep_on_the_panda_runs_the_episode_of_its_task_line(
     rows = {float(r["duration"]): r for r in read_rows(out)}  # after its header lines
     assert sorted(rows) == [1.6, 2.0] and all(r["error"] == "" for r in rows.values())
     assert all(r["robot"] == "panda" for r in rows.values())
-    for key in ("residual_elevation_mm", "max_joint_speed_ratio", "max_torque_ratio"):
+    for key in ("max_joint_speed_ratio", "max_torque_ratio"):
         assert float(rows[1.6][f"sim_{key}"]) == pytest.approx(expected[key], rel=1e-9)
+    # The sweep simulates 0.1 s of the residual window, then the free swing (README, sweeps).
+    residual = float(rows[1.6]["sim_residual_elevation_mm"])
+    assert residual == pytest.approx(expected["residual_elevation_mm"], rel=0.015)
     # A slower move on the same line: slower joints, and the liquid still at rest.
     slow = rows[2.0]
     assert float(slow["sim_max_joint_speed_ratio"]) < expected["max_joint_speed_ratio"]

@@ -19,12 +19,19 @@ from sloshtray.files import read_csv_header
 from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.model_json import model_to_dict, write_model
 from sloshtray.sim.cli import main
+from sloshtray.sim.episode.metrics import free_swing
 from sloshtray.sim.episode.run import EpisodeOptions
 from sloshtray.sim.episode.setup_cache import clear_setups
 from sloshtray.sim.robot.description import load_robot
 from sloshtray.sim.robot.spline_ik import forget_start_configurations
 from sloshtray.sim.sweep.grid import parse_number_list, sweep_points
-from sloshtray.sim.sweep.point import SweepOptions, open_sweep_store, sweep_columns
+from sloshtray.sim.sweep.point import (
+    SIM_COLUMNS,
+    SIMULATED_HOLD,
+    SweepOptions,
+    open_sweep_store,
+    sweep_columns,
+)
 from sloshtray.sim.sweep.runner import run_sweep
 from sloshtray.sim.sweep.store import read_rows
 from sloshtray.units import unit_of
@@ -190,15 +197,34 @@ def test_sim_sweep_records_the_episode_metrics(model, tmp_path):
         np.testing.assert_allclose(
             float(row["sim_peak_elevation_mm"]), float(row["peak_elevation_mm"]), rtol=0.1
         )
-    # A point of the sweep (on a worker that reuses its glass, arm and IK start across points)
-    # equals the same episode run alone, afresh, through the public API: to the last digit.
+    # A point of the sweep (on a worker that reuses its glass, arm, IK start and tray design across
+    # points) equals the same episode run alone, afresh, through the public API: to the last digit.
     clear_setups()
     forget_start_configurations()
     plan = st.plan(model, duration=2.0, tray_mass=1.0, direction=load_robot().task_direction[:2])
-    alone = st.run_episode(model, plan, options=EpisodeOptions(pose_rate=0.0)).record
+    short = EpisodeOptions(pose_rate=0.0, simulated_hold=SIMULATED_HOLD)
+    alone = st.run_episode(model, plan, options=short)
     row = by_key(rows)[("1.0", "2.0", "tray")]
     for column in ("residual_elevation_mm", "peak_elevation_mm", "max_tracking_error_mm"):
-        assert float(row[f"sim_{column}"]) == alone[column], column
+        assert float(row[f"sim_{column}"]) == alone.record[column], column
+    # The sweep simulates SIMULATED_HOLD after the move, then the free swing: against the whole
+    # residual window simulated, the residual elevation within 1.5 % (0.97 % at most over 172
+    # points of all methods), the figures of the move unchanged.
+    whole = st.run_episode(model, plan, options=EpisodeOptions(pose_rate=0.0)).record
+    assert alone.record["sim_seconds"] == pytest.approx(2.0 + SIMULATED_HOLD, abs=1e-3)
+    assert whole["sim_seconds"] > 2.0 + 3 * 2 * np.pi / model.natural_frequencies[0] - 1e-3
+    np.testing.assert_allclose(
+        alone.record["residual_elevation_mm"], whole["residual_elevation_mm"], rtol=0.015
+    )
+    for column in SIM_COLUMNS[1:-2]:
+        assert alone.record[column] == whole[column], column
+    # The free swing itself: undamped, φ_0 cos ωτ + φ̇_0/ω sin ωτ from the last state.
+    t, angles, rates = free_swing(model, alone.traces, 2.0 + 1.0)
+    tau, omega = t - alone.traces.t[-1], model.natural_frequencies
+    phi, rate = alone.traces.pendulum_angles[-1], alone.traces.pendulum_rates[-1]
+    expected = phi * np.cos(omega * tau[:, None]) + rate / omega * np.sin(omega * tau[:, None])
+    np.testing.assert_allclose(angles, expected, rtol=0, atol=1e-9 * np.abs(expected).max())
+    assert t[0] > alone.traces.t[-1] and t[-1] >= 3.0 and rates.shape == angles.shape
 
 
 def test_the_result_reads_the_file_back_and_draws_titled_heat_maps(model, tmp_path):

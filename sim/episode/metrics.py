@@ -4,11 +4,14 @@ All slosh measures follow DESIGN.md: the amplitude of pendulum i is √(φ_i² +
 elevation Δη comes from the model's surface-elevation output at the wall points on the motion axis,
 ``peak_*`` is the maximum during the move and ``residual_*`` the maximum over the three first-mode
 periods after it. The pendulum angles are MuJoCo's hinge angles about the container's y axis (the
-paper's φ_i, relative to the container axis); the container motion is the one MuJoCo produced.
+paper's φ_i, relative to the container axis); the container motion is the one MuJoCo produced. An
+episode that stops early in the residual window (``EpisodeOptions.simulated_hold``, a sweep's) takes
+the rest of the window as the free swing of (8c) from MuJoCo's last state (:func:`free_swing`).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -17,6 +20,7 @@ import numpy as np
 from sloshtray.control.pendulum_response import pendulum_response
 from sloshtray.control.slosh_measures import amplitude, first_mode_period, peak_and_residual
 from sloshtray.control.task.sampled_motion import second_difference
+from sloshtray.defaults import RESIDUAL_PERIODS
 from sloshtray.identification.pendulum_model import PendulumModel
 from sloshtray.records import record_of
 from sloshtray.rotations import rotation_angles
@@ -150,6 +154,26 @@ def linear_prediction(
     return angles
 
 
+def free_swing(
+    model: PendulumModel,
+    traces: EpisodeTraces,
+    until: float,
+    damping_ratios: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Times (K,) [s] after the last sample up to ``until`` (at the traces' step), and the pendulum
+    angles and rates (K, N) there: the free oscillation of (8c), the container at rest, from MuJoCo's
+    last state (its amplitude √(φ_i² + (φ̇_i/ω_i)²) decays only by the damping ratios)."""
+    step = float(traces.t[1] - traces.t[0])
+    t = traces.t[-1] + step * np.arange(max(0, math.ceil((until - traces.t[-1]) / step)) + 1)
+    n = model.n_pendulums
+    if t.size < 2:
+        return t[1:], np.empty((0, n)), np.empty((0, n))
+    rest = np.zeros(t.size)
+    initial = np.column_stack([traces.pendulum_angles[-1], traces.pendulum_rates[-1]])
+    angles, rates = pendulum_response(model, t, rest, rest, damping_ratios, initial=initial)
+    return t[1:], angles[1:], rates[1:]
+
+
 def embedding_errors(simulated: np.ndarray, linear: np.ndarray) -> tuple[float, np.ndarray]:
     """RMS of MuJoCo − linear angles relative to the RMS of the linear ones: all together, per pendulum."""
     difference = simulated - linear
@@ -240,17 +264,28 @@ def episode_record(
     method: str,
     figures: dict[str, float],
     damping_ratios: np.ndarray | None = None,
+    swing_on: bool = False,
 ) -> EpisodeMetrics:
     """The metrics of one episode (see :class:`EpisodeMetrics`).
 
     ``embedding_rms`` is the RMS of MuJoCo's φ_i minus the linear model's, relative
-    to the RMS of the linear model's, over the whole episode and all pendulums.
+    to the RMS of the linear model's, over the simulated episode and all pendulums. ``swing_on``:
+    the residual window goes on past the traces as the :func:`free_swing` (Δη = C φ there).
     """
-    period = first_mode_period(model)
-    angles = amplitude(traces.pendulum_angles, traces.pendulum_rates, model.natural_frequencies)
-    peak_rad, residual_rad = peak_and_residual(traces.t, angles, move_duration, period)
+    period, omega = first_mode_period(model), model.natural_frequencies
+    t = traces.t
+    angles = amplitude(traces.pendulum_angles, traces.pendulum_rates, omega)
     elevation = np.abs(surface_elevation(model, traces)).max(axis=1)
-    peak_eta, residual_eta = peak_and_residual(traces.t, elevation, move_duration, period)
+    if swing_on:
+        end = move_duration + RESIDUAL_PERIODS * period
+        t_free, free_angles, free_rates = free_swing(model, traces, end, damping_ratios)
+        assert model.elevation is not None  # surface_elevation has checked it
+        free_elevation = model.elevation.evaluate(free_angles, np.zeros(t_free.size), model.g)
+        t = np.concatenate([t, t_free])
+        angles = np.vstack([angles, amplitude(free_angles, free_rates, omega)])
+        elevation = np.concatenate([elevation, np.abs(free_elevation).max(axis=1, initial=0.0)])
+    peak_rad, residual_rad = peak_and_residual(t, angles, move_duration, period)
+    peak_eta, residual_eta = peak_and_residual(t, elevation, move_duration, period)
     linear = linear_prediction(model, traces, damping_ratios)
     embedding, embedding_each = embedding_errors(traces.pendulum_angles, linear)
     return EpisodeMetrics(

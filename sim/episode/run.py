@@ -74,7 +74,12 @@ line keeps ``implicitfast`` for speed (its error, 0.006 mm, is 1/8 of the 0.05 m
 @dataclass(frozen=True)
 class EpisodeOptions:
     """Physics rate [Hz], per-mode damping ratios, glass geometry, recording rate of the 3-D poses,
-    MuJoCo integrator (None: :data:`TASK_INTEGRATOR` for a task, the robot's own otherwise)."""
+    MuJoCo integrator (None: :data:`TASK_INTEGRATOR` for a task, the robot's own otherwise).
+
+    ``simulated_hold`` [s] (a line plan's): MuJoCo stops that long after the move, once the arm has
+    settled, and the rest of the residual window is the pendulums' free swing from MuJoCo's state
+    there (:func:`~sloshtray.sim.episode.metrics.free_swing`); None simulates the plan's whole hold.
+    """
 
     physics_rate: float = PHYSICS_RATE
     damping_ratios: tuple[float, ...] | None = None
@@ -82,6 +87,7 @@ class EpisodeOptions:
     pose_rate: float = 50.0  # [Hz] body poses kept for the 3-D recording (0: none)
     torque_feedforward: bool = True  # model-based servo feed-forward (see payload_feedforward)
     integrator: str | None = None  # "RK4", "implicitfast", "implicit", "Euler" (MJCF names)
+    simulated_hold: float | None = None  # [s] after the move (None: the plan's whole hold)
 
     def integrator_of(self, plan: Plan | SpatialPlan) -> int | None:
         """The ``mujoco.mjtIntegrator`` the episode of ``plan`` steps with (None: the robot's own)."""
@@ -261,6 +267,11 @@ def run_episode(
     options = options or EpisodeOptions()
     integrator = options.integrator_of(plan)
     trajectory = plan.trajectory
+    swing_on = options.simulated_hold is not None and options.simulated_hold < trajectory.hold
+    if swing_on:
+        if isinstance(trajectory, SpatialTrajectory):
+            raise ValueError("simulated_hold shortens a line plan's episode, not a task's")
+        trajectory = trajectory.with_hold(options.simulated_hold)
     placement = placement or plan_placement(plan, robot)
     wall_start = time.perf_counter()
     damping = None if options.damping_ratios is None else np.asarray(options.damping_ratios)
@@ -332,6 +343,7 @@ def run_episode(
             method=plan.method,
             figures=figures,
             damping_ratios=damping,
+            swing_on=swing_on,
         )
     metrics_seconds = time.perf_counter() - metrics_start
     timings = {

@@ -4,7 +4,11 @@ With ``SweepOptions.task`` (a task file) the point plans that task in 3-D (its p
 duration, tray mass, pivot height and method) and its episode runs the task on the robot.
 
 `evaluate_point` is a plain top-level function of picklable arguments, so local processes and dask
-workers run the same code and give the same numbers. A point that fails (no tray length, a plan beyond
+workers run the same code and give the same numbers. A process keeps the model of the record and the
+method's design per tray (:func:`~sloshtray.control.maneuvers.design`: the tuning, not the duration)
+for the next points. With ``--sim`` a line's episode simulates the move and SIMULATED_HOLD after it;
+the rest of the residual window is the pendulums' free swing from MuJoCo's state then
+(``EpisodeOptions.simulated_hold``). A point that fails (no tray length, a plan beyond
 the robot's limits) becomes a row with its reason in the ``error`` column; the sweep goes on.
 """
 
@@ -18,6 +22,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from sloshtray.control.maneuvers import Design, design
 from sloshtray.control.planner import Plan, plan_maneuver
 from sloshtray.control.task.spatial_plan import SpatialPlan, plan_task
 from sloshtray.control.task.task import load_task
@@ -56,6 +61,9 @@ SIM_COLUMNS = (
 )
 FE_COLUMNS = ("force_nrmse", "torque_nrmse", "peak_elevation_mm", "residual_elevation_mm")
 _NEEDS_CONTAINER = "--sim and --fe need"
+SIMULATED_HOLD = 0.1
+"""[s] simulated after a line's move with --sim: the servos have settled (a point's residual elevation
+is then within 1.5 % of the whole window simulated, tests/test_sweep.py)."""
 
 
 @dataclass(frozen=True)
@@ -88,10 +96,25 @@ def sweep_columns(n_pendulums: int, options: SweepOptions) -> list[str]:
     return [*columns, "error"]
 
 
+def _canonical(model_record: dict[str, Any]) -> str:
+    return json.dumps(model_record, sort_keys=True, separators=(",", ":"))
+
+
 def model_hash(model_record: dict[str, Any]) -> str:
     """A short content hash of the model's JSON record: which model a sweep file's rows belong to."""
-    text = json.dumps(model_record, sort_keys=True, separators=(",", ":"))
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
+    return hashlib.sha256(_canonical(model_record).encode()).hexdigest()[:16]
+
+
+@functools.lru_cache(maxsize=2)
+def _model(text: str) -> PendulumModel:
+    """The model of a canonical record text (the points of a sweep share it)."""
+    return model_from_dict(json.loads(text))
+
+
+@functools.lru_cache(maxsize=64)
+def _design(text: str, method: str, tray_mass: float, pivot_height: float, modes: int) -> Design:
+    """The method's design for the model of ``text`` and this tray (shared by its durations)."""
+    return design(_model(text), method, tray_mass, pivot_height, modes)
 
 
 def open_sweep_store(
@@ -118,8 +141,9 @@ def evaluate_point(
     """The flat CSV row of one point: its inputs, its outputs, or its error."""
     row: dict[str, Any] = point.cells()
     try:
-        model = model_from_dict(model_record)
-        plan = _planned(model, point, options)
+        text = _canonical(model_record)
+        model = _model(text)
+        plan = _planned(text, point, options)
         summary = plan.to_record()
         row.update({c: summary.get(c) for c in PLAN_COLUMNS if c != "tray_length_mm"})
         if options.task is not None:
@@ -137,8 +161,10 @@ def evaluate_point(
     return row
 
 
-def _planned(model: PendulumModel, point: SweepPoint, options: SweepOptions) -> Plan | SpatialPlan:
-    """The point's plan: the straight line of its distance, or the task of ``options.task``."""
+def _planned(text: str, point: SweepPoint, options: SweepOptions) -> Plan | SpatialPlan:
+    """The point's plan (the model of record ``text``): the straight line of its distance, or the
+    task of ``options.task``."""
+    model = _model(text)
     shape = {
         "method": point.method,
         "duration": point.duration,
@@ -152,7 +178,12 @@ def _planned(model: PendulumModel, point: SweepPoint, options: SweepOptions) -> 
     # Along the robot's default task line, as `sloshtray episode --robot` plans it.
     robot = load_robot(options.robot, options.flange_site) if options.sim else None
     direction = (1.0, 0.0) if robot is None else robot.task_direction[:2]
-    return plan_maneuver(model, distance=point.distance, direction=direction, **shape)
+    plan_design = _design(
+        text, point.method, point.tray_mass, point.pivot_height, options.control_modes
+    )
+    return plan_maneuver(
+        model, distance=point.distance, direction=direction, plan_design=plan_design, **shape
+    )
 
 
 @functools.lru_cache(maxsize=4)
@@ -175,7 +206,11 @@ def _simulated(
         model,
         plan,
         _container(container_source(model.container, _NEEDS_CONTAINER)).rim_profile(),
-        options=EpisodeOptions(physics_rate=options.physics_rate, pose_rate=0.0),
+        options=EpisodeOptions(
+            physics_rate=options.physics_rate,
+            pose_rate=0.0,
+            simulated_hold=None if isinstance(plan, SpatialPlan) else SIMULATED_HOLD,
+        ),
         robot=load_robot(options.robot, options.flange_site),
     )
     record = {**result.record, "feasible": True}  # run_episode raises on a plan beyond the limits
