@@ -67,8 +67,9 @@ TASK_INTEGRATOR = "RK4"
 ``implicitfast`` (semi-implicit Euler), evaluates the Coriolis and centripetal forces at the step's
 start velocity, v(t − h/2): an O(h) error in the liquid's forcing, exactly opposite to the fully
 implicit step's. A task's bends and turns make those forces large and fast (the L path's 79 mm bend:
-0.046 of its 0.068 mm residual at 1 kHz); RK4 is 4th order at 3-4x the physics' cost. The straight
-line keeps ``implicitfast`` for speed (its error, 0.006 mm, is 1/8 of the 0.05 mm bar)."""
+0.046 of its 0.068 mm residual at 1 kHz); RK4 is 4th order at 2.7x the physics' CPU time (L path: 59
+against 22 ms) and wants 1 kHz (the arm's fastest servo pole, 890 /s). The straight line keeps
+``implicitfast`` for speed (its error, 0.006 mm, is 1/8 of the 0.05 mm bar)."""
 
 
 @dataclass(frozen=True)
