@@ -17,13 +17,10 @@ from sloshtray.sim.episode.resampling import resample, resample_rotations
 from sloshtray.sim.episode.run import reference_errors
 from sloshtray.sim.robot import dh
 from sloshtray.sim.robot.description import bundled_robots, load_robot
-from sloshtray.sim.robot.ik_tracker import (
-    JointTrajectory,
-    build_ik_model,
-    solve_start_configuration,
-    tool_poses,
-    track_tool_trajectory,
-)
+from sloshtray.sim.robot.ik_model import build_ik_model
+from sloshtray.sim.robot.ik_start import solve_start_configuration
+from sloshtray.sim.robot.ik_tracker import track_tool_trajectory
+from sloshtray.sim.robot.joint_trajectory import JointTrajectory, tool_poses
 from sloshtray.sim.robot.servo import feedforward_ctrl, servo_gains
 from sloshtray.sim.robot.spline_ik import SplineBound, track_with_spline
 from sloshtray.sim.robot.workspace import (

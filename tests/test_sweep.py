@@ -23,7 +23,6 @@ from sloshtray.sim.episode.metrics import free_swing
 from sloshtray.sim.episode.run import EpisodeOptions
 from sloshtray.sim.episode.setup_cache import clear_setups
 from sloshtray.sim.robot.description import load_robot
-from sloshtray.sim.robot.spline_ik import forget_start_configurations
 from sloshtray.sim.sweep.grid import parse_number_list, sweep_points
 from sloshtray.sim.sweep.point import (
     SIM_COLUMNS,
@@ -200,7 +199,6 @@ def test_sim_sweep_records_the_episode_metrics(model, tmp_path):
     # A point of the sweep (on a worker that reuses its glass, arm, IK start and tray design across
     # points) equals the same episode run alone, afresh, through the public API: to the last digit.
     clear_setups()
-    forget_start_configurations()
     plan = st.plan(model, duration=2.0, tray_mass=1.0, direction=load_robot().task_direction[:2])
     short = EpisodeOptions(pose_rate=0.0, simulated_hold=SIMULATED_HOLD)
     alone = st.run_episode(model, plan, options=short)

@@ -27,6 +27,7 @@ import mujoco
 import numpy as np
 
 from sloshtray.errors import SloshtrayError
+from sloshtray.sim.robot.chain_kinematics import frame_poses
 
 _GEOM = mujoco.mjtGeom
 SEGMENT_TYPES = (int(_GEOM.mjGEOM_SPHERE), int(_GEOM.mjGEOM_CAPSULE))
@@ -143,12 +144,21 @@ def touching(
             extra = reach[p] + slack[:, p]
             near[p] = _touch(shapes[first[p]], shapes[second[p]], extra)
     found = np.zeros((rows, pairs.segment.size), dtype=bool)
-    for p in np.flatnonzero(near.any(axis=1)):
-        checked = (starts[near[p]][:, None] + np.arange(stride)).ravel()
-        checked = checked[checked < rows]
-        exact = _shapes_at(model, [first[p], second[p]], qpos[checked])
-        reached = np.full(checked.size, reach[p])
-        found[checked, p] = _touch(exact[first[p]], exact[second[p]], reached)
+    close = np.flatnonzero(near.any(axis=1))
+    if not close.size:
+        return found
+    # The rows after each near row, for every near pair; their geoms posed once, at all such rows.
+    checked = {p: (starts[near[p]][:, None] + np.arange(stride)).ravel() for p in close}
+    checked = {p: at[at < rows] for p, at in checked.items()}
+    union = np.unique(np.concatenate(list(checked.values())))
+    close_geoms = sorted({g for p in close for g in (first[p], second[p])})
+    poses = _poses_at(model, close_geoms, qpos[union])
+    for p, at in checked.items():
+        index = np.searchsorted(union, at)
+        exact = [
+            _shape(model, g, *(pose[index] for pose in poses[g])) for g in (first[p], second[p])
+        ]
+        found[at, p] = _touch(*exact, np.full(at.size, reach[p]))
     return found
 
 
@@ -184,20 +194,16 @@ def lever_arms(model: mujoco.MjModel, geoms: list[int]) -> np.ndarray:
 
 
 def _shapes_at(model: mujoco.MjModel, geoms: list[int], qpos: np.ndarray) -> dict[int, _Shape]:
-    """The geoms at joint rows qpos (n, nq): forward kinematics row by row."""
-    data = mujoco.MjData(model)
-    positions = np.empty((len(geoms), 3, qpos.shape[0]))
-    rotations = np.empty((len(geoms), 9, qpos.shape[0]))
-    state, xpos, xmat = data.qpos, data.geom_xpos, data.geom_xmat  # views, bound once
-    for k, row in enumerate(qpos):
-        state[:] = row
-        mujoco.mj_kinematics(model, data)
-        positions[:, :, k] = xpos[geoms]
-        rotations[:, :, k] = xmat[geoms]
-    return {
-        g: _shape(model, g, positions[i], rotations[i].reshape(3, 3, -1))
-        for i, g in enumerate(geoms)
-    }
+    """The geoms at joint rows qpos (n, nq)."""
+    return {g: _shape(model, g, *pose) for g, pose in _poses_at(model, geoms, qpos).items()}
+
+
+def _poses_at(
+    model: mujoco.MjModel, geoms: list[int], qpos: np.ndarray
+) -> dict[int, tuple[np.ndarray, np.ndarray]]:
+    """Each geom's world positions (n, 3) and rotations (n, 3, 3) at joint rows qpos (n, nq)."""
+    positions, rotations = frame_poses(model, mujoco.mjtObj.mjOBJ_GEOM, geoms, qpos)
+    return {g: (positions[:, i], rotations[:, i]) for i, g in enumerate(geoms)}
 
 
 @dataclass(frozen=True)
@@ -214,9 +220,10 @@ class _Shape:
 
 
 def _shape(model: mujoco.MjModel, geom: int, position: np.ndarray, rotation: np.ndarray) -> _Shape:
-    """The geom at world positions (3, n) and rotations (3, 3, n)."""
+    """The geom at world positions (n, 3) and rotations (n, 3, 3)."""
     kind, size = int(model.geom_type[geom]), model.geom_size[geom]
     fixed = bool(model.body_weldid[model.geom_bodyid[geom]] == 0)
+    position, rotation = position.T, rotation.transpose(1, 2, 0)  # (3, n), (3, 3, n)
     ends = None
     if kind in SEGMENT_TYPES:
         half = size[1] if kind == int(_GEOM.mjGEOM_CAPSULE) else 0.0

@@ -14,7 +14,7 @@ from sloshtray.control.task.spatial_plan import SpatialTrajectory
 from sloshtray.control.trajectory import Trajectory
 from sloshtray.sim.episode.resampling import resample
 from sloshtray.sim.episode.scene import Scene
-from sloshtray.sim.robot.ik_tracker import JointTrajectory
+from sloshtray.sim.robot.joint_trajectory import JointTrajectory
 
 _INVERSE_DYNAMICS_OFF = mujoco.mjtDisableBit.mjDSBL_CONSTRAINT | mujoco.mjtDisableBit.mjDSBL_SENSOR
 

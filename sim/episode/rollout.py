@@ -15,13 +15,14 @@ import mujoco
 import numpy as np
 from mujoco import rollout
 
-from sloshtray.rotations import matrices_from_wxyz
+from sloshtray.rotations import matrices_from_wxyz, wxyz_from_matrix
 from sloshtray.sim.episode.contacts import touching
 from sloshtray.sim.episode.glass_part import damping_coefficients
 from sloshtray.sim.episode.metrics import BodySamples, EpisodeTraces, liquid_reaction
 from sloshtray.sim.episode.resampling import resample, resample_rotations
 from sloshtray.sim.episode.scene import Scene
-from sloshtray.sim.robot.ik_tracker import JointTrajectory
+from sloshtray.sim.robot.chain_kinematics import frame_poses
+from sloshtray.sim.robot.joint_trajectory import JointTrajectory
 from sloshtray.sim.robot.servo import feedforward_ctrl, servo_gains
 
 # Rest before the move: the arm sags under the payload (servo loops settle in ~0.1 s) and the
@@ -187,13 +188,6 @@ def _servo_ctrl(
 
 def _body_poses(m: mujoco.MjModel, t: np.ndarray, qpos: np.ndarray) -> BodySamples:
     """World poses of every body with visual geoms at the sampled joint states (forward kinematics)."""
-    data = mujoco.MjData(m)
     bodies = sorted({int(b) for b in m.geom_bodyid if b > 0})
-    positions = np.empty((t.size, len(bodies), 3))
-    quaternions = np.empty((t.size, len(bodies), 4))
-    for k, row in enumerate(qpos):
-        data.qpos[:] = row
-        mujoco.mj_kinematics(m, data)
-        positions[k] = data.xpos[bodies]
-        quaternions[k] = data.xquat[bodies]
-    return BodySamples(t=t, bodies=bodies, positions=positions, quaternions=quaternions)
+    positions, rotations = frame_poses(m, mujoco.mjtObj.mjOBJ_BODY, bodies, qpos)
+    return BodySamples(t, bodies, positions, wxyz_from_matrix(rotations))

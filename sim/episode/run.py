@@ -14,7 +14,9 @@ from __future__ import annotations
 
 import math
 import time
+from collections import OrderedDict
 from dataclasses import dataclass, field
+from functools import partial
 from typing import Any
 
 import mujoco
@@ -43,12 +45,13 @@ from sloshtray.sim.episode.metrics import (
 )
 from sloshtray.sim.episode.rollout import settle, simulate
 from sloshtray.sim.episode.scene import Scene, build_scene
-from sloshtray.sim.episode.setup_cache import cached_setup, setup_key
+from sloshtray.sim.episode.setup_cache import cached_setup, kept, setup_key
 from sloshtray.sim.episode.task_metrics import TaskMetrics, task_record
 from sloshtray.sim.robot.description import RobotDescription, load_robot
-from sloshtray.sim.robot.ik_tracker import (
+from sloshtray.sim.robot.ik_model import build_ik_model
+from sloshtray.sim.robot.ik_start import solve_start_configuration
+from sloshtray.sim.robot.joint_trajectory import (
     JointTrajectory,
-    build_ik_model,
     joint_trajectory_from_samples,
     tool_poses,
 )
@@ -57,6 +60,7 @@ from sloshtray.sim.robot.spline_ik import track_with_spline
 from sloshtray.sim.robot.workspace import TaskPlacement
 from sloshtray.sizes import check_memory
 
+START_SOLUTIONS = 16  # start configurations kept per setup (the least recently used goes first)
 BYTES_PER_PHYSICS_STEP = 1200
 """Memory of one physics step at peak: the rollout's states and sensors, the servo references and
 the traces, the contact check (tracemalloc: 1110 B per step for the three-pendulum Martini episode)."""
@@ -131,6 +135,7 @@ class EpisodeSetup:
     part: GlassPart
     scene: Scene
     ik_model: mujoco.MjModel
+    starts: OrderedDict[bytes, np.ndarray] = field(default_factory=OrderedDict, compare=False)
 
     @classmethod
     def build(
@@ -176,11 +181,22 @@ class EpisodeSetup:
         dt = float(trajectory.t[1] - trajectory.t[0])
         if samples is None:
             seed = robot.home if placement is not None else task_seed(robot.home, positions[0])
-            joints = track_with_spline(self.ik_model, positions, rotations, dt, q_start=seed)
+            q_start = self.start_configuration(positions[0], rotations[0], seed)
+            joints = track_with_spline(self.ik_model, positions, rotations, dt, q_start=q_start)
         else:
             joints = joint_trajectory_from_samples(self.ik_model, *samples, positions, rotations)
         speed_ratio = check_joint_speeds(joints, robot)
         return positions, rotations, joints, speed_ratio
+
+    def start_configuration(
+        self, position: np.ndarray, rotation: np.ndarray, seed: np.ndarray
+    ) -> np.ndarray:
+        """:func:`solve_start_configuration` of the pose from the seed, kept with the setup: the
+        episodes of a sweep or of ``plan --fastest`` start at one pose from one seed, and the static
+        solve is a deterministic function of them. A refused pose is not kept (it raises again)."""
+        key = position.tobytes() + rotation.tobytes() + np.asarray(seed, float).tobytes()
+        solve = partial(solve_start_configuration, self.ik_model, position, rotation, seed)
+        return kept(self.starts, key, solve, START_SOLUTIONS).copy()
 
 
 def plan_placement(

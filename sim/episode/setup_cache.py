@@ -28,6 +28,8 @@ from sloshtray.sim.robot.description import RobotDescription
 CACHE_SIZE = 4  # setups kept (a sweep over a handful of damping settings reuses all of them)
 
 Setup = TypeVar("Setup")
+Key = TypeVar("Key")
+Value = TypeVar("Value")
 _CACHE: OrderedDict[str, Any] = OrderedDict()
 
 
@@ -55,16 +57,27 @@ def setup_key(
 
 def cached_setup(key: str, compose: Callable[[], Setup]) -> Setup:
     """The setup stored under ``key``, composed (and stored) when there is none."""
-    if key in _CACHE:
-        _CACHE.move_to_end(key)
-        return _CACHE[key]
-    setup = compose()
-    _CACHE[key] = setup
-    while len(_CACHE) > CACHE_SIZE:
-        _CACHE.popitem(last=False)
-    return setup
+    return kept(_CACHE, key, compose, CACHE_SIZE)
+
+
+def kept(
+    store: OrderedDict[Key, Value], key: Key, compose: Callable[[], Value], size: int
+) -> Value:
+    """``store[key]``, composed and stored when missing; the store keeps the ``size`` last used.
+
+    The one cache of the episodes: the setups by content here, and each setup's start
+    configurations (``EpisodeSetup.start_configuration``), which live and go with their setup."""
+    if key in store:
+        store.move_to_end(key)
+        return store[key]
+    value = compose()
+    store[key] = value
+    while len(store) > size:
+        store.popitem(last=False)
+    return value
 
 
 def clear_setups() -> None:
-    """Forget every stored setup (benchmarks time the composition this way)."""
+    """Forget every stored setup, their start configurations with them (benchmarks and tests time
+    and solve them afresh this way)."""
     _CACHE.clear()

@@ -34,7 +34,7 @@ from sloshtray.sim.episode.feedforward import inverse_dynamics
 from sloshtray.sim.episode.glass_part import GlassOptions
 from sloshtray.sim.episode.run import EpisodeSetup, plan_placement
 from sloshtray.sim.robot.description import RobotDescription
-from sloshtray.sim.robot.ik_tracker import JointTrajectory
+from sloshtray.sim.robot.joint_trajectory import JointTrajectory
 from sloshtray.sim.robot.workspace import TaskPlacement
 
 # The episode's control rate (``sloshtray episode --sample-rate``): plans are judged sampled at it.

@@ -24,7 +24,6 @@ move: 8e-5 m at 16 samples, not converging with finer knots; with the posture 2.
 
 from __future__ import annotations
 
-import weakref
 from dataclasses import dataclass
 
 import mink
@@ -34,14 +33,14 @@ import numpy.typing as npt
 from scipy.interpolate import make_interp_spline
 
 from sloshtray.rotations import wxyz_from_matrix
-from sloshtray.sim.robot.ik_tracker import (
-    TOOL_SITE,
+from sloshtray.sim.robot.ik_model import TOOL_SITE
+from sloshtray.sim.robot.ik_start import solve_start_configuration
+from sloshtray.sim.robot.ik_tasks import tool_tasks
+from sloshtray.sim.robot.ik_tracker import track_tool_trajectory
+from sloshtray.sim.robot.joint_trajectory import (
     JointTrajectory,
     check_tool_targets,
     joint_trajectory_from_samples,
-    solve_start_configuration,
-    tool_tasks,
-    track_tool_trajectory,
 )
 
 # Gauss-Newton iterations (mink, pseudo-time step 1) per knot before it counts as not converged.
@@ -49,10 +48,6 @@ _KNOT_MAX_ITERATIONS = 20
 SPLINE_DEGREE = 5  # quintic: rest (zero speed and acceleration) at both ends of the motion
 _KNOT_TOLERANCE = 1e-9  # [m, rad] convergence of a knot (the full-rate tracker reaches ~2e-10)
 _KNOT_DAMPING = 1e-12  # mink's default Levenberg-Marquardt damping of build_ik / solve_ik
-_START_SOLUTIONS_PER_MODEL = 16  # start configurations kept per IK model (the oldest goes first)
-_START_SOLUTIONS: weakref.WeakKeyDictionary[mujoco.MjModel, dict[tuple[bytes, ...], np.ndarray]] = (
-    weakref.WeakKeyDictionary()
-)
 
 
 @dataclass(frozen=True)
@@ -77,7 +72,7 @@ def track_with_spline(
     :func:`track_tool_trajectory`, with the pose errors within ``bound`` at every sample."""
     bound = bound or SplineBound()
     target_positions, target_rotations = check_tool_targets(positions, rotations, dt)
-    q_first = _start_configuration(ik_model, target_positions[0], target_rotations[0], q_start)
+    q_first = solve_start_configuration(ik_model, target_positions[0], target_rotations[0], q_start)
     first, last = _moving_interval(target_positions, target_rotations)
     if first == last:  # the targets stand still
         q = np.tile(q_first, (target_positions.shape[0], 1))
@@ -99,28 +94,6 @@ def track_with_spline(
             return trajectory
         stride = stride * 2 // 3
     return track_tool_trajectory(ik_model, target_positions, target_rotations, dt, q_start)
-
-
-def _start_configuration(
-    ik_model: mujoco.MjModel, position: np.ndarray, rotation: np.ndarray, q_seed: npt.ArrayLike
-) -> np.ndarray:
-    """:func:`solve_start_configuration` of the pose from the seed, kept per IK model: the episodes
-    of a sweep or of ``plan --fastest`` start at one pose (the task line's start) from one seed, and
-    the static solve (a few QP iterations) is a deterministic function of them, so a stored solution
-    is the one a fresh solve gives. A refused pose is not stored (it raises again)."""
-    seed = np.asarray(q_seed, dtype=float)
-    key = (position.tobytes(), rotation.tobytes(), seed.tobytes())
-    solved = _START_SOLUTIONS.setdefault(ik_model, {})
-    if key not in solved:
-        if len(solved) >= _START_SOLUTIONS_PER_MODEL:
-            solved.pop(next(iter(solved)))
-        solved[key] = solve_start_configuration(ik_model, position, rotation, seed)
-    return solved[key].copy()
-
-
-def forget_start_configurations() -> None:
-    """Forget every stored start configuration (tests and benchmarks solve them afresh this way)."""
-    _START_SOLUTIONS.clear()
 
 
 def _moving_interval(positions: np.ndarray, rotations: np.ndarray) -> tuple[int, int]:

@@ -20,7 +20,8 @@ from sloshtray.identification.model_source import container_spec
 from sloshtray.identification.pendulum_model import PendulumModel
 from sloshtray.sim.robot.description import RobotDescription, load_robot
 from sloshtray.sim.robot.feasibility import CONTROL_RATE, RobotFeasibility
-from sloshtray.sim.robot.ik_tracker import build_ik_model, robot_label, solve_start_configuration
+from sloshtray.sim.robot.ik_model import build_ik_model, robot_label
+from sloshtray.sim.robot.ik_start import solve_start_configuration
 from sloshtray.sim.robot.seeds import task_seed
 from sloshtray.sim.robot.workspace import DEFAULT_TOOL_POSITION, DEFAULT_TOOL_ROTATION
 

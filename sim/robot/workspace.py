@@ -19,7 +19,8 @@ import numpy.typing as npt
 from sloshtray.errors import InputError
 from sloshtray.rotations import R_FLANGE_CONTAINER
 from sloshtray.sim.robot.description import RobotDescription, load_robot
-from sloshtray.sim.robot.ik_tracker import build_ik_model, robot_label, solve_start_configuration
+from sloshtray.sim.robot.ik_model import build_ik_model, robot_label
+from sloshtray.sim.robot.ik_start import solve_start_configuration
 
 # The container origin in the flange frame, 0.12 m along the flange normal, and the container frame
 # in the flange frame, R_flange_container = Rx(π) (see sloshtray.rotations).

@@ -1,32 +1,34 @@
 """Benchmark of the MuJoCo episode end to end, and its IK and model build against the old path.
 
-Run: python tests/benchmarks/bench_episode.py [--cpu] [--repeats N]   (not collected by pytest)
---cpu times every stage in the process's CPU time (all its threads) instead of the wall clock: on a
-shared machine under load the wall clock measures the scheduler; on an idle one the two agree, but
-for the recording, whose writer threads run beside the main one.
+Run: python tests/benchmarks/bench_episode.py [--repeats N]   (not collected by pytest)
 Task: the user's main job, the Martini glass on the paper's maneuver (tray, 0.45 m in 1.6 s, then three
 first-mode periods of hold), control at 500 Hz, physics at 1 kHz, warm identification cache, in
 process. Stages: plan, build (glass part, scene and IK model; cached by content after the first
 episode), IK (mink at knots and a checked spline), feed-forward (inverse dynamics at every control
-sample), physics (settling + the rollout + the arm's contact check + body poses for the 3-D view), metrics (with the servo
-reference's tool pose checked at every physics step), recording (rerun logging and writing the .rrd). Figures are the best of a few runs (least disturbed by the machine).
+sample), physics (settling + the rollout + the arm's contact check + body poses for the 3-D view),
+metrics (with the servo reference's tool pose checked at every physics step), recording (rerun
+logging and writing the .rrd).
+Every run is timed end to end in both clocks at once: the wall clock (what the user waits) and the
+process's CPU time (all its threads: on a shared machine the difference is the time the scheduler gave
+to other processes; the involuntary context switches of the run count those preemptions). The table
+gives the median and the worst of N runs of each, the stages as medians (wall clock).
 The old path (issue 15's baseline) is timed in the same run: mink at every sample
 (``track_tool_trajectory``) and the models built afresh for every episode.
 Goals (issue 15): end to end at least 20x real time without recording and 10x with; wall time at
-most 5x the physics.
+most 5x the rollout (the physics stage).
 """
 
 from __future__ import annotations
 
 import argparse
 import os
-
-os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-os.environ.setdefault("OMP_NUM_THREADS", "1")
-
+import resource
+import statistics
 import tempfile
 import time
 from pathlib import Path
+
+from threadpoolctl import threadpool_limits
 
 from sloshtray.control.planner import plan_maneuver
 from sloshtray.defaults import PHYSICS_RATE
@@ -41,16 +43,18 @@ from sloshtray.sim.robot.ik_tracker import track_tool_trajectory
 from sloshtray.sim.robot.spline_ik import track_with_spline
 from sloshtray.sim.robot.workspace import default_placement
 
-REPEATS = 3
+REPEATS = 10
 STAGES = ("plan", "build", "ik", "feedforward", "physics", "metrics", "recording")
 
 
 def one_episode(record: bool, folder: Path) -> dict[str, float]:
-    """Timings [s] of one episode (plan included), with or without writing its recording."""
+    """Timings [s] of one episode (plan included), with or without writing its recording: the
+    stages, the whole run in wall-clock and CPU time, its involuntary context switches."""
     model, container = load_model("martini"), load_container("martini")
-    start = time.perf_counter()
+    switches = resource.getrusage(resource.RUSAGE_SELF).ru_nivcsw
+    wall, cpu = time.perf_counter(), time.process_time()
     plan = plan_maneuver(model, method="tray")
-    timings = {"plan": time.perf_counter() - start}
+    timings = {"plan": time.perf_counter() - wall}
     result = run_episode(
         model,
         plan,
@@ -73,17 +77,20 @@ def one_episode(record: bool, folder: Path) -> dict[str, float]:
             result.bodies,
         )
         timings["recording"] = time.perf_counter() - start
+    timings["wall"] = time.perf_counter() - wall
+    timings["cpu"] = time.process_time() - cpu
+    timings["preempted"] = resource.getrusage(resource.RUSAGE_SELF).ru_nivcsw - switches
     timings["sim"] = result.record["sim_seconds"]
     return timings
 
 
-def old_path_stages() -> dict[str, float]:
-    """Best times [s] of the old build (models afresh) and the old IK (mink at every sample)."""
+def old_path_stages(repeats: int) -> dict[str, float]:
+    """Median times [s] of the old build (models afresh) and the old IK (mink at every sample)."""
     model, container = load_model("martini"), load_container("martini")
     plan = plan_maneuver(model, method="tray")
     dt = float(plan.trajectory.t[1] - plan.trajectory.t[0])
     builds, old_ik, new_ik = [], [], []
-    for _ in range(REPEATS):
+    for _ in range(repeats):
         clear_setups()
         start = time.perf_counter()
         models = EpisodeSetup.build(model, container.rim_profile(), PHYSICS_RATE)
@@ -95,48 +102,56 @@ def old_path_stages() -> dict[str, float]:
         start = time.perf_counter()
         track_with_spline(models.ik_model, positions, rotations, dt, load_robot().home)
         new_ik.append(time.perf_counter() - start)
-    return {"build": min(builds), "ik": min(old_ik), "ik_new": min(new_ik)}
+    return {
+        "build": statistics.median(builds),
+        "ik": statistics.median(old_ik),
+        "ik_new": statistics.median(new_ik),
+    }
 
 
 def main() -> None:
-    global REPEATS
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--cpu", action="store_true", help="CPU time instead of the wall clock")
-    parser.add_argument("--repeats", type=int, default=REPEATS, help="runs per figure (best of)")
+    parser.add_argument("--repeats", type=int, default=REPEATS, help="runs per figure")
     args = parser.parse_args()
-    REPEATS = max(1, args.repeats)
-    if args.cpu:  # every stage's clock, the episode's own timings included
-        time.perf_counter = time.process_time
-    with tempfile.TemporaryDirectory() as folder:
+    repeats = max(1, args.repeats)
+    print(f"load average at start: {os.getloadavg()[0]:.1f} (2 cores); {repeats} runs each")
+    # As the command line runs it (sloshtray.sim.cli): one BLAS thread for the small dense algebra.
+    with threadpool_limits(limits=1, user_api="blas"), tempfile.TemporaryDirectory() as folder:
         one_episode(True, Path(folder))  # warm-up: imports, identification cache, model cache
-        print(f"{'':14}" + "".join(f"{s:>12}" for s in STAGES) + f"{'total':>9}{'RTF':>8}")
-        best_runs = {}
+        print(
+            f"{'median [ms]':14}"
+            + "".join(f"{s:>12}" for s in STAGES)
+            + "   wall median/worst    CPU median/worst   preempted"
+        )
+        medians = {}
         for record in (False, True):
-            runs = [one_episode(record, Path(folder)) for _ in range(REPEATS)]
-            best = {s: min(r[s] for r in runs) for s in STAGES}
-            best_runs[record] = best
-            sim = runs[0]["sim"]
-            total = sum(best.values())
+            runs = [one_episode(record, Path(folder)) for _ in range(repeats)]
+            median = {key: statistics.median(r[key] for r in runs) for key in runs[0]}
+            medians[record] = median
+            sim = median["sim"]
+            wall, cpu = [r["wall"] for r in runs], [r["cpu"] for r in runs]
             label = "with .rrd" if record else "no recording"
             print(
                 f"{label:14}"
-                + "".join(f"{best[s] * 1e3:10.1f}ms" for s in STAGES)
-                + f"{total:8.3f}s{sim / total:7.1f}x"
+                + "".join(f"{median[s] * 1e3:12.1f}" for s in STAGES)
+                + f"  {median['wall'] * 1e3:6.1f}/{max(wall) * 1e3:6.1f} ms"
+                + f"  {median['cpu'] * 1e3:6.1f}/{max(cpu) * 1e3:6.1f} ms"
+                + f"  {median['preempted']:6.0f}"
             )
-    old = old_path_stages()
-    new = best_runs[False]
-    total_new = sum(new.values())
-    total_old = total_new - new["build"] - new["ik"] + old["build"] + old["ik"]
-    print(
-        f"episode {sim:.3f} s simulated; RTF = simulated time / every stage (plan, build, IK, "
-        f"physics, metrics, recording)"
-    )
-    print(f"wall / physics (no recording): {total_new / new['physics']:.2f} (goal <= 5)")
+            print(
+                f"{'':14}real time x: wall {sim / median['wall']:.1f} (worst {sim / max(wall):.1f}), "
+                f"CPU {sim / median['cpu']:.1f} (worst {sim / max(cpu):.1f})"
+            )
+    old = old_path_stages(min(repeats, 5))
+    new = medians[False]
+    total_old = new["wall"] - new["build"] - new["ik"] + old["build"] + old["ik"]
+    print(f"episode {sim:.3f} s simulated; real time x = simulated time / the run end to end")
+    print(f"wall / physics (no recording, medians): {new['wall'] / new['physics']:.2f} (goal <= 5)")
     print(
         f"old path: build {old['build'] * 1e3:.0f} ms per episode, full-rate IK "
         f"{old['ik'] * 1e3:.0f} ms; spline IK {old['ik_new'] * 1e3:.0f} ms "
-        f"(x{old['ik'] / old['ik_new']:.1f}); end to end {total_old:.3f} s -> {total_new:.3f} s "
-        f"(x{total_old / total_new:.1f}, RTF {sim / total_old:.1f}x -> {sim / total_new:.1f}x)"
+        f"(x{old['ik'] / old['ik_new']:.1f}); end to end {total_old:.3f} s -> {new['wall']:.3f} s "
+        f"(x{total_old / new['wall']:.1f}, real time {sim / total_old:.1f}x -> {sim / new['wall']:.1f}x)"
     )
 
 

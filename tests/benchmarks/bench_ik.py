@@ -13,7 +13,8 @@ import mujoco
 import numpy as np
 
 from sloshtray.sim.robot.description import load_robot
-from sloshtray.sim.robot.ik_tracker import build_ik_model, track_tool_trajectory
+from sloshtray.sim.robot.ik_model import build_ik_model
+from sloshtray.sim.robot.ik_tracker import track_tool_trajectory
 from sloshtray.sim.robot.servo import feedforward_ctrl, servo_gains
 from sloshtray.sim.robot.workspace import (
     DEFAULT_TOOL_POSITION,

@@ -21,7 +21,6 @@ from sloshtray.identification.model_json import model_to_dict
 from sloshtray.sim.episode import run
 from sloshtray.sim.episode.setup_cache import clear_setups
 from sloshtray.sim.robot.ik_tracker import track_tool_trajectory
-from sloshtray.sim.robot.spline_ik import forget_start_configurations
 from sloshtray.sim.sweep import point as sweep_point
 from sloshtray.sim.sweep.grid import sweep_points
 from sloshtray.sim.sweep.point import SweepOptions, evaluate_point, open_sweep_store
@@ -82,7 +81,6 @@ def sim_points_in_process(old_path: bool) -> tuple[float, dict[str, float]]:
         for point in points:
             if old_path:
                 clear_setups()
-                forget_start_configurations()
             evaluate_point(record, point, options)
         wall = time.perf_counter() - start
     finally:
