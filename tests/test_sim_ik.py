@@ -167,6 +167,9 @@ def test_start_configuration_converges_on_the_seed_branch(ik_model: mujoco.MjMod
     assert rotation_angle(pose[:3, :3], placement.rotation) < 1e-8
     assert np.abs(q - HOME).max() < 1.0  # same elbow-up, wrist-down configuration as home
     np.testing.assert_allclose(check_reachable(placement), q, atol=1e-5)
+    # A seed at the pose already (a kept start solution) comes back as it is, not one step further.
+    again = solve_start_configuration(ik_model, placement.start, placement.rotation, q)
+    assert np.array_equal(again, q) and again is not q
 
 
 def test_unreachable_target_is_refused(

@@ -61,14 +61,18 @@ def inverse_dynamics(
     forces = np.empty((distinct.size, 2, m.nv))
     flags = m.opt.disableflags
     m.opt.disableflags = flags | _INVERSE_DYNAMICS_OFF
-    # MjData's arrays as views, bound once (each attribute access builds a new array).
+    # MjData's arrays as views, bound once (each attribute access builds a new array); the rows
+    # taken as views by iteration (an index per row costs more than the copy).
     q_in, v_in, a_in = data.qpos, data.qvel, data.qacc
     inverse, gravcomp = data.qfrc_inverse, data.qfrc_gravcomp
+    samples = zip(
+        qpos[distinct], qvel[distinct], qacc[distinct], *forces.swapaxes(0, 1), strict=True
+    )
     try:
-        for row, k in enumerate(distinct):
-            q_in[:], v_in[:], a_in[:] = qpos[k], qvel[k], qacc[k]
+        for q_row, v_row, a_row, inverse_out, gravcomp_out in samples:
+            q_in[:], v_in[:], a_in[:] = q_row, v_row, a_row
             mujoco.mj_inverse(m, data)
-            forces[row, 0], forces[row, 1] = inverse, gravcomp
+            inverse_out[:], gravcomp_out[:] = inverse, gravcomp
     finally:
         m.opt.disableflags = flags
     # A repeated sample takes the last distinct sample's torques.

@@ -10,6 +10,7 @@ import numpy.typing as npt
 
 from sloshtray.errors import InputError
 from sloshtray.rotations import rotation_angle
+from sloshtray.sim.robot.chain_kinematics import site_poses
 from sloshtray.sim.robot.ik_model import (
     TOOL_SITE,
     checked_rotation,
@@ -42,6 +43,12 @@ def solve_start_configuration(
     """
     target_position, target_rotation = _checked_pose(position, rotation)
     seed = _checked_joints(ik_model, home(ik_model) if q_seed is None else q_seed, "q_seed")
+    seed_position, seed_rotation = site_poses(ik_model, ik_model.site(TOOL_SITE).id, seed[None])
+    if (
+        np.linalg.norm(seed_position[0] - target_position) < tolerance
+        and rotation_angle(target_rotation, seed_rotation[0]) < tolerance
+    ):
+        return seed.copy()  # a seed at the pose already (a kept start solution) comes back as it is
     configuration = mink.Configuration(ik_model, seed)
     tasks = [tool_task(target_position, target_rotation)]  # exact: no posture bias
     limits = [
@@ -51,16 +58,13 @@ def solve_start_configuration(
         ),
     ]
     for _ in range(_START_MAX_ITERATIONS):
+        velocity = mink.solve_ik(configuration, tasks, _START_STEP, SOLVER, limits=limits)
+        configuration.integrate_inplace(velocity, _START_STEP)
         position_error, orientation_error = _tool_errors(
             configuration, target_position, target_rotation
         )
         if position_error < tolerance and orientation_error < tolerance:
-            return configuration.q.copy()  # a seed at the pose already comes back as it is
-        velocity = mink.solve_ik(configuration, tasks, _START_STEP, SOLVER, limits=limits)
-        configuration.integrate_inplace(velocity, _START_STEP)
-    position_error, orientation_error = _tool_errors(
-        configuration, target_position, target_rotation
-    )
+            return configuration.q.copy()
     raise InputError(
         f"The tool pose at position {format_vector(target_position)} m is out of the {robot_label(ik_model)}'s reach "
         f"on the arm configuration of the seed {format_vector(seed)} rad (stopped at "

@@ -166,9 +166,13 @@ def _knot_step(configuration: mink.Configuration, tasks: list[mink.Task]) -> np.
     for task in tasks[1:]:
         more = task.compute_qp_objective(configuration)
         hessian, gradient = hessian + more.H, gradient + more.c
-    # mink's global damping on the diagonal: a redundant arm's JᵀJ alone is singular.
+    # mink's global damping on the diagonal (a redundant arm's JᵀJ alone is singular): H stays
+    # symmetric positive definite, so a Cholesky solve (MuJoCo's, in place) gives -H⁻¹c.
     damped = hessian + _KNOT_DAMPING * np.eye(hessian.shape[0])
-    return np.linalg.solve(damped, -gradient)
+    mujoco.mju_cholFactor(damped, mujoco.mjMINVAL)
+    step = np.empty(damped.shape[0])
+    mujoco.mju_cholSolve(step, damped, -gradient)
+    return step
 
 
 def _spline_trajectory(
