@@ -13,10 +13,14 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from sloshtray.control.task.spatial_plan import plan_task
 from sloshtray.control.task.task import load_task
+from sloshtray.identification.geometry.container import load_container
 from sloshtray.identification.model_source import load_model
 from sloshtray.sim.cli import main
+from sloshtray.sim.episode.run import EpisodeOptions, run_episode
 
 
 def test_the_l_path_in_mujoco_meets_the_bars_and_keeps_little_of_mode_2(tmp_path):
@@ -33,3 +37,21 @@ def test_the_l_path_in_mujoco_meets_the_bars_and_keeps_little_of_mode_2(tmp_path
     assert record["max_deviation_mm"] <= 20.0
     assert 0 < max(record["via_deviation_mm"]) <= 20.0  # reported (11.2 mm)
     assert record["max_tracking_error_mm"] < 0.01  # the reference at mid-step (rollout.py)
+
+
+def test_the_task_episode_is_converged_in_the_physics_step():
+    # RK4 (the task's integrator) gives the same residual at 1 and 2 kHz; implicitfast's O(h) error
+    # (Coriolis and centripetal forces at the step's start velocity) halves with the step:
+    # 0.068 -> 0.038 mm, towards RK4's 0.0225.
+    model = load_model("martini")
+    plan = plan_task(model, load_task("l-path"))
+    profile = load_container("martini").rim_profile()
+    residual = {}
+    for integrator in ("RK4", "implicitfast"):
+        for rate in (1000.0, 2000.0):
+            options = EpisodeOptions(physics_rate=rate, pose_rate=0.0, integrator=integrator)
+            record = run_episode(model, plan, profile, options=options).record
+            residual[integrator, rate] = record["residual_elevation_mm"]
+    assert residual["RK4", 1000.0] == pytest.approx(residual["RK4", 2000.0], rel=0.02)
+    assert residual["implicitfast", 1000.0] > 1.5 * residual["implicitfast", 2000.0]
+    assert residual["implicitfast", 2000.0] > 1.5 * residual["RK4", 2000.0]
