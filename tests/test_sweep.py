@@ -20,14 +20,16 @@ from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.model_json import model_to_dict, write_model
 from sloshtray.sim.cli import main
 from sloshtray.sim.episode.metrics import free_swing
-from sloshtray.sim.episode.run import EpisodeOptions
+from sloshtray.sim.episode.run import EpisodeOptions, run_episode
 from sloshtray.sim.episode.setup_cache import clear_setups
 from sloshtray.sim.robot.description import load_robot
+from sloshtray.sim.sweep import point as sweep_point
 from sloshtray.sim.sweep.grid import parse_number_list, sweep_points
 from sloshtray.sim.sweep.point import (
     SIM_COLUMNS,
     SIMULATED_HOLD,
     SweepOptions,
+    evaluate_point,
     open_sweep_store,
     sweep_columns,
 )
@@ -200,7 +202,7 @@ def test_sim_sweep_records_the_episode_metrics(model, tmp_path):
     # points) equals the same episode run alone, afresh, through the public API: to the last digit.
     clear_setups()
     plan = st.plan(model, duration=2.0, tray_mass=1.0, direction=load_robot().task_direction[:2])
-    short = EpisodeOptions(pose_rate=0.0, simulated_hold=SIMULATED_HOLD)
+    short = EpisodeOptions(pose_rate=0.0, simulated_hold=SIMULATED_HOLD, checks=False)
     alone = st.run_episode(model, plan, options=short)
     row = by_key(rows)[("1.0", "2.0", "tray")]
     for column in ("residual_elevation_mm", "peak_elevation_mm", "max_tracking_error_mm"):
@@ -216,6 +218,9 @@ def test_sim_sweep_records_the_episode_metrics(model, tmp_path):
     )
     for column in SIM_COLUMNS[1:-2]:
         assert alone.record[column] == whole[column], column
+    # Without the checks no column reports: contacts, the reference's pose error, the embedding.
+    unchecked = ("arm_contact_seconds", "max_reference_error_mm", "embedding_rms_per_pendulum")
+    assert all(alone.record[c] is None and whole[c] is not None for c in unchecked)
     # The free swing itself: undamped, φ_0 cos ωτ + φ̇_0/ω sin ωτ from the last state.
     t, angles, rates = free_swing(model, alone.traces, 2.0 + 1.0)
     tau, omega = t - alone.traces.t[-1], model.natural_frequencies
@@ -223,6 +228,28 @@ def test_sim_sweep_records_the_episode_metrics(model, tmp_path):
     expected = phi * np.cos(omega * tau[:, None]) + rate / omega * np.sin(omega * tau[:, None])
     np.testing.assert_allclose(angles, expected, rtol=0, atol=1e-9 * np.abs(expected).max())
     assert t[0] > alone.traces.t[-1] and t[-1] >= 3.0 and rates.shape == angles.shape
+
+
+def test_a_method_without_a_tray_runs_one_episode_for_every_tray_mass(model, tmp_path, monkeypatch):
+    """ZV moves the same whatever the tray: the second mass takes the first one's episode, whose
+    cells are those of its own episode run afresh."""
+    episodes = []
+
+    def counted(*args, **kwargs):
+        episodes.append(args[1].tray_mass)
+        return run_episode(*args, **kwargs)
+
+    monkeypatch.setattr(sweep_point, "run_episode", counted)
+    options = SweepOptions(sim=True)
+    points = sweep_points([0.3, 1.0], [2.0], [0.45], [0.234], ["zv"])
+    run_grid(model, tmp_path / "s.csv", options=options, points=points)
+    rows = by_key(read_rows(tmp_path / "s.csv"))
+    assert episodes == [0.3] and rows[("1.0", "2.0", "zv")]["error"] == ""
+    monkeypatch.setattr(sweep_point, "_TRAYLESS", {})
+    fresh = evaluate_point(model_to_dict(model), points[1], options)
+    assert episodes == [0.3, 1.0]
+    for column in SIM_COLUMNS[:-2]:
+        assert float(rows[("1.0", "2.0", "zv")][f"sim_{column}"]) == fresh[f"sim_{column}"]
 
 
 def test_the_result_reads_the_file_back_and_draws_titled_heat_maps(model, tmp_path):

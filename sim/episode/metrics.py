@@ -52,7 +52,7 @@ class EpisodeTraces:
     joint_commands: np.ndarray  # (T, 6) [rad] IK reference in force at that step
     liquid_force: np.ndarray  # (T, 3) [N]
     liquid_torque: np.ndarray  # (T, 3) [N m]
-    arm_contacts: np.ndarray  # (T,) contacts of the arm's collision geoms (itself, the table)
+    arm_contacts: np.ndarray | None  # (T,) contacts of the arm's collision geoms (None: unchecked)
 
     @property
     def pitch(self) -> np.ndarray:
@@ -202,17 +202,17 @@ class EpisodeMetrics:
     max_lateral_rad: float
     max_tracking_error_mm: float
     max_orientation_error_mrad: float
-    max_reference_error_mm: float
-    max_reference_orientation_error_mrad: float
+    max_reference_error_mm: float | None
+    max_reference_orientation_error_mrad: float | None
     max_joint_speed_ratio: float
     max_joint_speed: float
-    embedding_rms: float
-    embedding_rms_per_pendulum: np.ndarray
+    embedding_rms: float | None
+    embedding_rms_per_pendulum: np.ndarray | None
     sim_seconds: float
     wall_seconds: float
     real_time_factor: float
     max_torque_ratio: float
-    arm_contact_seconds: float
+    arm_contact_seconds: float | None
     physics_rate_hz: float
     physics_real_time_factor: float
 
@@ -229,16 +229,21 @@ def run_figures(
     physics_rate: float,
     physics_seconds: float,
     wall_seconds: float,
-    reference_errors: tuple[float, float],
-) -> dict[str, float]:
+    reference_errors: tuple[float, float] | None,
+) -> dict[str, float | None]:
     """The tracking, joint and timing figures of any episode (fields of :class:`EpisodeMetrics`);
-    ``reference_errors`` [m, rad]: the servo reference's largest tool pose error (run.reference_errors)."""
+    ``reference_errors`` [m, rad]: the servo reference's largest tool pose error (run.reference_errors).
+
+    Without ``reference_errors`` or the traces' contacts (a sweep's episode) their figures are None.
+    """
     sim_seconds = float(traces.t[-1] - traces.t[0])
+    position, orientation = (None, None) if reference_errors is None else reference_errors
+    contacts = traces.arm_contacts
     return {
         "max_tracking_error_mm": 1e3 * float(position_errors(traces).max()),
         "max_orientation_error_mrad": 1e3 * float(orientation_errors(traces).max()),
-        "max_reference_error_mm": 1e3 * reference_errors[0],
-        "max_reference_orientation_error_mrad": 1e3 * reference_errors[1],
+        "max_reference_error_mm": None if position is None else 1e3 * position,
+        "max_reference_orientation_error_mrad": None if orientation is None else 1e3 * orientation,
         "max_joint_speed_ratio": joint_speed_ratio,
         "max_joint_speed": float(np.abs(traces.joint_velocities).max()),
         "sim_seconds": sim_seconds,
@@ -246,9 +251,9 @@ def run_figures(
         "real_time_factor": sim_seconds / wall_seconds if wall_seconds > 0 else float("inf"),
         "max_torque_ratio": torque_ratio,
         # Time the arm touched itself or the table (0: the collision capsules never met).
-        "arm_contact_seconds": float(np.count_nonzero(traces.arm_contacts))
-        * sim_seconds
-        / max(1, traces.t.size - 1),
+        "arm_contact_seconds": None
+        if contacts is None
+        else float(np.count_nonzero(contacts)) * sim_seconds / max(1, traces.t.size - 1),
         "physics_rate_hz": physics_rate,
         "physics_real_time_factor": sim_seconds / physics_seconds,
     }
@@ -262,15 +267,17 @@ def episode_record(
     distance: float,
     tray_mass: float,
     method: str,
-    figures: dict[str, float],
+    figures: dict[str, float | None],
     damping_ratios: np.ndarray | None = None,
     swing_on: bool = False,
+    embedding: bool = True,
 ) -> EpisodeMetrics:
     """The metrics of one episode (see :class:`EpisodeMetrics`).
 
     ``embedding_rms`` is the RMS of MuJoCo's φ_i minus the linear model's, relative
     to the RMS of the linear model's, over the simulated episode and all pendulums. ``swing_on``:
     the residual window goes on past the traces as the :func:`free_swing` (Δη = C φ there).
+    ``embedding`` False leaves the embedding out (None).
     """
     period, omega = first_mode_period(model), model.natural_frequencies
     t = traces.t
@@ -286,8 +293,10 @@ def episode_record(
         elevation = np.concatenate([elevation, np.abs(free_elevation).max(axis=1, initial=0.0)])
     peak_rad, residual_rad = peak_and_residual(t, angles, move_duration, period)
     peak_eta, residual_eta = peak_and_residual(t, elevation, move_duration, period)
-    linear = linear_prediction(model, traces, damping_ratios)
-    embedding, embedding_each = embedding_errors(traces.pendulum_angles, linear)
+    embedding_rms, embedding_each = None, None
+    if embedding:
+        linear = linear_prediction(model, traces, damping_ratios)
+        embedding_rms, embedding_each = embedding_errors(traces.pendulum_angles, linear)
     return EpisodeMetrics(
         method=method,
         distance=distance,
@@ -299,7 +308,7 @@ def episode_record(
         residual_rad=residual_rad,
         max_pitch=float(np.abs(traces.pitch).max()),
         max_lateral_rad=float(np.abs(traces.lateral_angles).max()),
-        embedding_rms=embedding,
+        embedding_rms=embedding_rms,
         embedding_rms_per_pendulum=embedding_each,
         **figures,
     )

@@ -84,6 +84,8 @@ class EpisodeOptions:
     ``simulated_hold`` [s] (a line plan's): MuJoCo stops that long after the move, once the arm has
     settled, and the rest of the residual window is the pendulums' free swing from MuJoCo's state
     there (:func:`~sloshtray.sim.episode.metrics.free_swing`); None simulates the plan's whole hold.
+    ``checks`` False leaves out what a sweep does not report: the arm's contact check, the servo
+    reference's pose error and the line's embedding in the linear model (those figures None).
     """
 
     physics_rate: float = PHYSICS_RATE
@@ -93,6 +95,7 @@ class EpisodeOptions:
     torque_feedforward: bool = True  # model-based servo feed-forward (see payload_feedforward)
     integrator: str | None = None  # "RK4", "implicitfast", "implicit", "Euler" (MJCF names)
     simulated_hold: float | None = None  # [s] after the move (None: the plan's whole hold)
+    checks: bool = True
 
     def integrator_of(self, plan: Plan | SpatialPlan) -> int | None:
         """The ``mujoco.mjtIntegrator`` the episode of ``plan`` steps with (None: the robot's own)."""
@@ -326,6 +329,7 @@ def run_episode(
         np.array([1.0, 0.0, 0.0]) if placement is None else placement.direction,
         options.pose_rate,
         integrator,
+        contacts=options.checks,
     )
     physics_seconds = time.perf_counter() - physics_start
 
@@ -334,7 +338,9 @@ def run_episode(
         traces,
         reference_errors=reference_errors(
             setup.ik_model, traces.joint_commands, traces.target_position, traces.target_rotation
-        ),
+        )
+        if options.checks
+        else None,
         joint_speed_ratio=speed_ratio,
         torque_ratio=torque_ratio,
         physics_rate=substeps / dt,
@@ -361,6 +367,7 @@ def run_episode(
             figures=figures,
             damping_ratios=damping,
             swing_on=swing_on,
+            embedding=options.checks,
         )
     metrics_seconds = time.perf_counter() - metrics_start
     timings = {

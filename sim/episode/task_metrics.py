@@ -83,7 +83,7 @@ def task_record(
     *,
     summary: dict[str, Any],
     tray_mass: float,
-    figures: dict[str, float],
+    figures: dict[str, float | None],
     damping_ratios: np.ndarray | None = None,
 ) -> TaskMetrics:
     """The flat JSON record of a task's episode (keys as for the straight line where they apply;

@@ -8,7 +8,9 @@ workers run the same code and give the same numbers. A process keeps the model o
 method's design per tray (:func:`~sloshtray.control.maneuvers.design`: the tuning, not the duration)
 for the next points. With ``--sim`` a line's episode simulates the move and SIMULATED_HOLD after it;
 the rest of the residual window is the pendulums' free swing from MuJoCo's state then
-(``EpisodeOptions.simulated_hold``). A point that fails (no tray length, a plan beyond
+(``EpisodeOptions.simulated_hold``), and it leaves out the checks no column reports
+(``EpisodeOptions.checks``). A method without a tray moves the same whatever the tray: its episode
+runs once per duration and distance, the other tray masses and pivot heights take its cells. A point that fails (no tray length, a plan beyond
 the robot's limits) becomes a row with its reason in the ``error`` column; the sweep goes on.
 """
 
@@ -36,7 +38,7 @@ from sloshtray.identification.model_json import model_from_dict
 from sloshtray.identification.model_source import container_source
 from sloshtray.identification.pendulum_model import PendulumModel
 from sloshtray.sim.episode.run import EpisodeOptions, run_episode
-from sloshtray.sim.robot.description import load_robot
+from sloshtray.sim.robot.description import RobotDescription, load_robot
 from sloshtray.sim.robot.robot_options import DEFAULT_ROBOT
 from sloshtray.sim.sweep.grid import INPUT_COLUMNS, SweepPoint
 from sloshtray.sim.sweep.store import SweepStore
@@ -143,7 +145,8 @@ def evaluate_point(
     try:
         text = _canonical(model_record)
         model = _model(text)
-        plan = _planned(text, point, options)
+        robot = load_robot(options.robot, options.flange_site) if options.sim else None
+        plan = _planned(text, point, options, robot)
         summary = plan.to_record()
         row.update({c: summary.get(c) for c in PLAN_COLUMNS if c != "tray_length_mm"})
         if options.task is not None:
@@ -153,7 +156,7 @@ def evaluate_point(
         row.update(_per_mode("peak_rad", summary["peak_rad"]))
         if options.sim:
             row["sim_feasible"] = False  # stays so when the episode refuses the plan (see error)
-            row.update(_simulated(model, plan, point, options))
+            row.update(_simulated(text, plan, point, options, robot))
         if options.fe:
             row.update(_fe_checked(model, plan))
     except SloshtrayError as exc:  # includes InputError: the point's own reason, the sweep goes on
@@ -161,9 +164,11 @@ def evaluate_point(
     return row
 
 
-def _planned(text: str, point: SweepPoint, options: SweepOptions) -> Plan | SpatialPlan:
-    """The point's plan (the model of record ``text``): the straight line of its distance, or the
-    task of ``options.task``."""
+def _planned(
+    text: str, point: SweepPoint, options: SweepOptions, robot: RobotDescription | None
+) -> Plan | SpatialPlan:
+    """The point's plan (the model of record ``text``): the straight line of its distance (along
+    ``robot``'s task line with --sim), or the task of ``options.task``."""
     model = _model(text)
     shape = {
         "method": point.method,
@@ -176,7 +181,6 @@ def _planned(text: str, point: SweepPoint, options: SweepOptions) -> Plan | Spat
     if options.task is not None:
         return plan_task(model, load_task(options.task), **shape)
     # Along the robot's default task line, as `sloshtray episode --robot` plans it.
-    robot = load_robot(options.robot, options.flange_site) if options.sim else None
     direction = (1.0, 0.0) if robot is None else robot.task_direction[:2]
     plan_design = _design(
         text, point.method, point.tray_mass, point.pivot_height, options.control_modes
@@ -197,11 +201,27 @@ def _fe_model(spec: str) -> Any:
     return build_fe_model(container, default_model_kind(container))
 
 
+_TRAYLESS: dict[tuple[Any, ...], dict[str, Any]] = {}
+"""The sim_* cells of the last episodes of methods without a tray, by model, method, duration,
+distance and options."""
+_TRAYLESS_SIZE = 256
+
+
 def _simulated(
-    model: PendulumModel, plan: Plan | SpatialPlan, point: SweepPoint, options: SweepOptions
+    text: str,
+    plan: Plan | SpatialPlan,
+    point: SweepPoint,
+    options: SweepOptions,
+    robot: RobotDescription | None,
 ) -> dict[str, Any]:
     """The MuJoCo episode of the point's plan on the default task line, or of its task (`sloshtray
-    episode`)."""
+    episode`); the cells of an earlier one where the plan is the same (a line without a tray)."""
+    key = None
+    if isinstance(plan, Plan) and plan.design.flat is None:  # no tray: its mass and pivot unused
+        key = (text, point.method, point.duration, point.distance, options)
+        if key in _TRAYLESS:
+            return dict(_TRAYLESS[key])
+    model = _model(text)
     result = run_episode(
         model,
         plan,
@@ -210,11 +230,17 @@ def _simulated(
             physics_rate=options.physics_rate,
             pose_rate=0.0,
             simulated_hold=None if isinstance(plan, SpatialPlan) else SIMULATED_HOLD,
+            checks=False,
         ),
-        robot=load_robot(options.robot, options.flange_site),
+        robot=robot,
     )
     record = {**result.record, "feasible": True}  # run_episode raises on a plan beyond the limits
-    return {f"sim_{c}": record.get(c) for c in SIM_COLUMNS}
+    cells = {f"sim_{c}": record.get(c) for c in SIM_COLUMNS}
+    if key is not None:
+        if len(_TRAYLESS) >= _TRAYLESS_SIZE:
+            del _TRAYLESS[next(iter(_TRAYLESS))]
+        _TRAYLESS[key] = dict(cells)
+    return cells
 
 
 def _fe_checked(model: PendulumModel, plan: Plan) -> dict[str, Any]:

@@ -5,8 +5,10 @@ Goal (issue 7): plan-only ≥ 50 points/s per core; --sim limited by the episode
 with parallel efficiency above 80 %. Goal (issue 15): --sim ≥ 8 points/s per worker, a 100-point
 --sim sweep on 2 workers well under a minute. In process, a --sim point's time is split into its
 stages (plan, the episode's stages, and what the sweep adds around them: the row, the model record),
-and the points are also timed on the old path (issue 15's baseline: mink at every sample, the episode
-setup and the IK start composed afresh for every point) for the ratio in one run.
+and the points are also timed, for the ratios in one run, on the path before the sweep's own savings
+(``before``: every episode simulates the whole residual window with all its checks, every point
+designs its tray) and on the old path (issue 15's baseline: mink at every sample, the episode setup
+and the IK start composed afresh for every point, on top of ``before``).
 """
 
 import os
@@ -19,6 +21,7 @@ from threadpoolctl import threadpool_limits
 from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.model_json import model_to_dict
 from sloshtray.sim.episode import run
+from sloshtray.sim.episode.run import EpisodeOptions
 from sloshtray.sim.episode.setup_cache import clear_setups
 from sloshtray.sim.robot.ik_tracker import track_tool_trajectory
 from sloshtray.sim.sweep import point as sweep_point
@@ -47,18 +50,25 @@ def points_per_second(
         return len(points) / (time.perf_counter() - start)
 
 
-def sim_points_in_process(old_path: bool) -> tuple[float, dict[str, float]]:
-    """--sim points per second in this process, on the current or the old path, and the mean
-    seconds per point of each stage (``other``: the sweep's own work around plan and episode)."""
+def _whole_episode(**options) -> EpisodeOptions:
+    """The episode options of a sweep before its savings: the whole hold simulated, all checks."""
+    return EpisodeOptions(**{**options, "simulated_hold": None, "checks": True})
+
+
+def sim_points_in_process(path: str) -> tuple[float, dict[str, float]]:
+    """--sim points per second in this process on ``path`` (``new``, ``before``, ``old``: see the
+    module docstring), and the mean seconds per point of each stage (``other``: the sweep's own work
+    around plan and episode)."""
     record = _record()
     points = sweep_points([0.3, 0.6, 1.0, 2.0], [1.6, 2.0], [0.45], [0.234], ["tray"])
     options = SweepOptions(sim=True)
     evaluate_point(record, points[0], options)  # warm-up: the setup of this glass
     stages = dict.fromkeys(STAGES, 0.0)
-    planner, episode, tracker = (
+    planner, episode, tracker, episode_options = (
         sweep_point.plan_maneuver,
         sweep_point.run_episode,
         run.track_with_spline,
+        sweep_point.EpisodeOptions,
     )
 
     def timed_plan(*args, **kwargs):
@@ -74,18 +84,22 @@ def sim_points_in_process(old_path: bool) -> tuple[float, dict[str, float]]:
         return result
 
     sweep_point.plan_maneuver, sweep_point.run_episode = timed_plan, timed_episode
-    if old_path:
+    if path != "new":
+        sweep_point.EpisodeOptions = _whole_episode
+    if path == "old":
         run.track_with_spline = track_tool_trajectory
     try:
         start = time.perf_counter()
         for point in points:
-            if old_path:
+            if path != "new":
+                sweep_point._design.cache_clear()
+            if path == "old":
                 clear_setups()
             evaluate_point(record, point, options)
         wall = time.perf_counter() - start
     finally:
         sweep_point.plan_maneuver, sweep_point.run_episode = planner, episode
-        run.track_with_spline = tracker
+        run.track_with_spline, sweep_point.EpisodeOptions = tracker, episode_options
     per_point = {stage: seconds / len(points) for stage, seconds in stages.items()}
     per_point["other"] = wall / len(points) - sum(per_point.values())
     return len(points) / wall, per_point
@@ -111,9 +125,13 @@ def main() -> None:
             f"{count} points: {count / two:.1f} s on 2 workers)"
         )
     with threadpool_limits(limits=1):
-        (new, split), (old, old_split) = sim_points_in_process(False), sim_points_in_process(True)
-    print(f"    --sim in process: {new:.2f} points/s, old path {old:.2f} (x{new / old:.1f})")
-    for label, stages in (("new", split), ("old", old_split)):
+        runs = {path: sim_points_in_process(path) for path in ("new", "before", "old")}
+    (new, _), (before, _), (old, _) = runs.values()
+    print(
+        f"    --sim in process: {new:.2f} points/s, before the sweep's savings {before:.2f} "
+        f"(x{new / before:.2f}), old path {old:.2f} (x{new / old:.1f})"
+    )
+    for label, (_, stages) in runs.items():
         print(
             f"    ms per point, {label}: "
             + ", ".join(f"{stage} {seconds * 1e3:.1f}" for stage, seconds in stages.items())
