@@ -1,6 +1,6 @@
 """Benchmark of the MuJoCo episode end to end, and its IK and model build against the old path.
 
-Run: python tests/benchmarks/bench_episode.py [--repeats N]   (not collected by pytest)
+Run: python tests/benchmarks/bench_episode.py [--cpu] [--repeats N]   (not collected by pytest)
 Task: the user's main job, the Martini glass on the paper's maneuver (tray, 0.45 m in 1.6 s, then three
 first-mode periods of hold), control at 500 Hz, physics at 1 kHz, warm identification cache, in
 process. Stages: plan, build (glass part, scene and IK model; cached by content after the first
@@ -11,7 +11,12 @@ logging and writing the .rrd).
 Every run is timed end to end in both clocks at once: the wall clock (what the user waits) and the
 process's CPU time (all its threads: on a shared machine the difference is the time the scheduler gave
 to other processes; the involuntary context switches of the run count those preemptions). The table
-gives the median and the worst of N runs of each, the stages as medians (wall clock).
+gives the median and the worst of N runs of each, the stages as medians (wall clock; with --cpu
+in CPU time, the episode's own timings included). Before them,
+WARM_UP episodes warm the process: the imports, the identification cache, the setup cache and the
+first calls (the first episode of a process takes ~3.5x the CPU time of later ones, with the setup;
+the second still ~1.2x: Python's adaptive interpreter specialises code after it has run a few
+times); their end-to-end times are printed too.
 The old path (issue 15's baseline) is timed in the same run: mink at every sample
 (``track_tool_trajectory``) and the models built afresh for every episode.
 Goals (issue 15): end to end at least 20x real time without recording and 10x with; wall time at
@@ -43,7 +48,9 @@ from sloshtray.sim.robot.ik_tracker import track_tool_trajectory
 from sloshtray.sim.robot.spline_ik import track_with_spline
 from sloshtray.sim.robot.workspace import default_placement
 
+WALL_CLOCK = time.perf_counter  # kept: --cpu turns time.perf_counter into the CPU clock
 REPEATS = 10
+WARM_UP = 4  # episodes before the timed ones, alternately with and without the recording
 STAGES = ("plan", "build", "ik", "feedforward", "physics", "metrics", "recording")
 
 
@@ -52,9 +59,9 @@ def one_episode(record: bool, folder: Path) -> dict[str, float]:
     stages, the whole run in wall-clock and CPU time, its involuntary context switches."""
     model, container = load_model("martini"), load_container("martini")
     switches = resource.getrusage(resource.RUSAGE_SELF).ru_nivcsw
-    wall, cpu = time.perf_counter(), time.process_time()
+    wall, cpu, start = WALL_CLOCK(), time.process_time(), time.perf_counter()
     plan = plan_maneuver(model, method="tray")
-    timings = {"plan": time.perf_counter() - wall}
+    timings = {"plan": time.perf_counter() - start}
     result = run_episode(
         model,
         plan,
@@ -77,7 +84,7 @@ def one_episode(record: bool, folder: Path) -> dict[str, float]:
             result.bodies,
         )
         timings["recording"] = time.perf_counter() - start
-    timings["wall"] = time.perf_counter() - wall
+    timings["wall"] = WALL_CLOCK() - wall
     timings["cpu"] = time.process_time() - cpu
     timings["preempted"] = resource.getrusage(resource.RUSAGE_SELF).ru_nivcsw - switches
     timings["sim"] = result.record["sim_seconds"]
@@ -111,13 +118,17 @@ def old_path_stages(repeats: int) -> dict[str, float]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cpu", action="store_true", help="the stages in CPU time")
     parser.add_argument("--repeats", type=int, default=REPEATS, help="runs per figure")
     args = parser.parse_args()
     repeats = max(1, args.repeats)
+    if args.cpu:  # every stage's clock, the episode's own timings included
+        time.perf_counter = time.process_time
     print(f"load average at start: {os.getloadavg()[0]:.1f} (2 cores); {repeats} runs each")
     # As the command line runs it (sloshtray.sim.cli): one BLAS thread for the small dense algebra.
     with threadpool_limits(limits=1, user_api="blas"), tempfile.TemporaryDirectory() as folder:
-        one_episode(True, Path(folder))  # warm-up: imports, identification cache, model cache
+        warm = [one_episode(k % 2 == 0, Path(folder))["wall"] for k in range(WARM_UP)]
+        print("warm-up episodes (wall, ms): " + ", ".join(f"{w * 1e3:.0f}" for w in warm))
         print(
             f"{'median [ms]':14}"
             + "".join(f"{s:>12}" for s in STAGES)
@@ -144,14 +155,15 @@ def main() -> None:
             )
     old = old_path_stages(min(repeats, 5))
     new = medians[False]
-    total_old = new["wall"] - new["build"] - new["ik"] + old["build"] + old["ik"]
+    total = new["cpu"] if args.cpu else new["wall"]  # end to end, in the stages' clock
+    total_old = total - new["build"] - new["ik"] + old["build"] + old["ik"]
     print(f"episode {sim:.3f} s simulated; real time x = simulated time / the run end to end")
-    print(f"wall / physics (no recording, medians): {new['wall'] / new['physics']:.2f} (goal <= 5)")
+    print(f"end to end / physics (no recording, medians): {total / new['physics']:.2f} (goal <= 5)")
     print(
         f"old path: build {old['build'] * 1e3:.0f} ms per episode, full-rate IK "
         f"{old['ik'] * 1e3:.0f} ms; spline IK {old['ik_new'] * 1e3:.0f} ms "
-        f"(x{old['ik'] / old['ik_new']:.1f}); end to end {total_old:.3f} s -> {new['wall']:.3f} s "
-        f"(x{total_old / new['wall']:.1f}, real time {sim / total_old:.1f}x -> {sim / new['wall']:.1f}x)"
+        f"(x{old['ik'] / old['ik_new']:.1f}); end to end {total_old:.3f} s -> {total:.3f} s "
+        f"(x{total_old / total:.1f}, real time {sim / total_old:.1f}x -> {sim / total:.1f}x)"
     )
 
 

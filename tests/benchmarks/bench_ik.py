@@ -1,4 +1,5 @@
-"""Benchmark of the robot part: IK time per sample and real-time factor of the servo physics.
+"""Benchmark of the robot part: IK time per sample (mink at every sample, and mink at the spline's
+knots with the spline checked at every sample) and real-time factor of the servo physics.
 
 Run: python tests/benchmarks/bench_ik.py   (not collected by pytest)
 Default task: 0.45 m sideways in 1.6 s (quintic, 500 Hz), container 0.12 m below a downward flange;
@@ -16,6 +17,7 @@ from sloshtray.sim.robot.description import load_robot
 from sloshtray.sim.robot.ik_model import build_ik_model
 from sloshtray.sim.robot.ik_tracker import track_tool_trajectory
 from sloshtray.sim.robot.servo import feedforward_ctrl, servo_gains
+from sloshtray.sim.robot.spline_ik import track_with_spline
 from sloshtray.sim.robot.workspace import (
     DEFAULT_TOOL_POSITION,
     DEFAULT_TOOL_ROTATION,
@@ -48,6 +50,17 @@ def main() -> None:
     )
     print(
         f"IK errors: position {trajectory.max_position_error:.2e} m, orientation {trajectory.max_orientation_error:.2e} rad"
+    )
+    spline_times = []
+    for _ in range(REPEATS):
+        start = time.perf_counter()
+        spline = track_with_spline(ik_model, positions, rotations, 1.0 / RATE_HZ, ROBOT.home)
+        spline_times.append(time.perf_counter() - start)
+    print(
+        f"spline IK: best of {REPEATS}: {min(spline_times) * 1e3:.1f} ms "
+        f"(x{min(ik_times) / min(spline_times):.0f} faster), errors position "
+        f"{spline.max_position_error:.2e} m, orientation {spline.max_orientation_error:.2e} rad, "
+        f"joints within {np.abs(spline.q - trajectory.q).max():.1e} rad of mink at every sample"
     )
     for name, ratio in zip(ROBOT.joints, trajectory.peak_speed_ratio, strict=True):
         print(f"  peak speed / limit {name:20s} {ratio:.3f}")
