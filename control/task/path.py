@@ -3,21 +3,30 @@
 Through start, via-points and goal: the interpolating B-spline of degree min(n − 1, 9) on the
 chord-length parameter (with up to ten points one polynomial, C∞; beyond, C⁸, enough for the flat
 output's derivatives up to 2N' + 4 = 8). The via-points are points of the flat-output curve. A path
-given as samples (a CSV's geometry) is fitted by the least-squares B-spline of degree 9 with up to
-``MAX_SEGMENTS`` segments, its ends held (weights 1e4); only its geometry is used.
+given as samples (a CSV's geometry) is fitted by the penalised least-squares B-spline of degree 9
+with up to ``MAX_SEGMENTS`` segments (Eilers and Marx's P-spline: the squares of the coefficients'
+third differences added with the weight ``SMOOTHING``, relative), its ends held (weights 1e4); only
+its geometry is used. The penalty keeps the fit's high derivatives near those of the geometry: the
+plain least-squares fit follows each segment with its own polynomial, and its 4th to 8th derivatives,
+which the tray's correction terms multiply by ṡ⁴..ṡ⁸, came out 10-1000 times larger than the
+path's bends give (the AntiSloshing ``TRD_3D`` path at 0.35: |c⁗| 3e6 m at its ends against 2e4 in
+its 14.6 mm bend); the penalised fit stays within 1.3 mm of those samples (the plain fit of
+16 segments: 1.2 mm), cutting the bend.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.interpolate import BSpline, make_interp_spline, make_lsq_spline
+from scipy.interpolate import BSpline, make_interp_spline
 
 from sloshtray.errors import InputError
 
 DEGREE = 9  # C^8: derivatives of the flat output to order 2N' + 4 = 8 (N' = 2) stay continuous
-MAX_SEGMENTS = 16  # of a fitted path
+MAX_SEGMENTS = 32  # of a fitted path
+SMOOTHING = 0.01  # weight of the fit's third-difference penalty, relative to its data term
+_PENALTY_ORDER = 3
 REPEAT_DISTANCE = 1e-3  # [m] a point closer than this to the previous one repeats it
 DOUBLE_BACK_COSINE = -0.5  # segments turning by more than 120° double back on themselves
 _END_WEIGHT = 1e4
@@ -32,6 +41,7 @@ class GeometricPath:
         np.ndarray
     )  # (n, 3) the points it passes through (start, via..., goal) or the fit's ends
     nodes: np.ndarray  # (n,) their parameters
+    fitted: bool = False  # fitted to a sampled path (re-timed on the path time law)
 
     def derivatives(self, u: np.ndarray, orders: int) -> np.ndarray:
         """c^(j)(u) for j = 0..orders−1, (orders, T, 3)."""
@@ -101,13 +111,18 @@ def fitted_to_samples(samples: np.ndarray) -> GeometricPath:
     if samples.shape[0] < 2:
         raise InputError("The path does not move: all its points coincide within 1 µm.")
     if samples.shape[0] <= DEGREE + 1:
-        return through_points(samples)
+        return replace(through_points(samples), fitted=True)
     nodes = _chord_nodes(samples)
     segments = min(MAX_SEGMENTS, (samples.shape[0] - 1) // (DEGREE + 1))
-    interior = np.linspace(0.0, 1.0, segments + 1)[1:-1]
-    knots = np.concatenate([np.zeros(DEGREE + 1), interior, np.ones(DEGREE + 1)])
+    knots = np.concatenate([np.zeros(DEGREE), np.linspace(0.0, 1.0, segments + 1), np.ones(DEGREE)])
+    basis = BSpline.design_matrix(nodes, knots, DEGREE).toarray()
     weights = np.ones(samples.shape[0])
     weights[[0, -1]] = _END_WEIGHT
-    spline = make_lsq_spline(nodes, samples, knots, k=DEGREE, w=weights)
+    normal = basis.T @ (weights[:, None] * basis)
+    differences = np.diff(np.eye(basis.shape[1]), _PENALTY_ORDER, axis=0)
+    penalty = differences.T @ differences
+    penalty *= SMOOTHING * np.trace(normal) / np.trace(penalty)
+    coefficients = np.linalg.solve(normal + penalty, basis.T @ (weights[:, None] * samples))
+    spline = BSpline(knots, coefficients, DEGREE)
     ends = spline(np.array([0.0, 1.0]))
-    return GeometricPath(spline, ends, np.array([0.0, 1.0]))
+    return GeometricPath(spline, ends, np.array([0.0, 1.0]), fitted=True)

@@ -3,7 +3,7 @@
 For an axisymmetric container the linear model (21) decouples in x and y: each horizontal axis has its
 own copy of the tray system and its flat output y_f = x_P + αφ + Σ α_i φ_i (25)-(26), with the same
 coefficients. The task's path c(u) is the flat-output curve and u = s(t) the rest-to-rest polynomial
-(29), so (y_fx, y_fy) = c_xy(s(t)) and every state of both axes follows by (27)-(28). The virtual tray
+(29) (a sampled path: :mod:`.path_time_law`), so (y_fx, y_fy) = c_xy(s(t)) and every state of both axes follows by (27)-(28). The virtual tray
 becomes a spherical pendulum: the container tilts by |φ| about e_z × (φ_x, φ_y, 0), the horizontal
 axis perpendicular to the pivot's acceleration (to first order). The pivot moves vertically with c_z.
 
@@ -31,6 +31,7 @@ from sloshtray.control.planner import TimedPlan, check_sample_rate, linear_check
 from sloshtray.control.slosh_measures import amplitude as slosh_amplitude
 from sloshtray.control.slosh_measures import first_mode_period, slosh_windows
 from sloshtray.control.task import jets
+from sloshtray.control.task.path_time_law import path_time_law
 from sloshtray.control.task.sampled_motion import wall_elevation
 from sloshtray.control.task.task import Task
 from sloshtray.control.task.time_law import compose, time_law
@@ -177,7 +178,11 @@ def plan_task(
     t, end = sample_times(duration, sample_rate, hold)
     r = plan_design.zero_derivatives
     orders = plan_design.flat.order + 2 if plan_design.flat is not None else 4
-    s = time_law(t, duration, r, orders, task.ramp)
+    if task.path.fitted and task.ramp is None:  # a re-timed path: slow in bends, modes > N' at rest
+        omega = model.natural_frequencies
+        s = path_time_law(task.path, t, duration, orders, r, omega[control_modes:], omega.max())
+    else:
+        s = time_law(t, duration, r, orders, task.ramp)
     curve = compose(task.path.derivatives(s[0], orders), s)
     if plan_design.flat is None:
         origin, pivot = curve[:4].copy(), curve[:4].copy()

@@ -2,8 +2,9 @@
 
 For each of the six shipped trajectories (assets/data/antisloshing/traces/*_trajectory.csv, 500 Hz,
 1 s at rest, the motion, rest) the path's geometry (the tool point's positions) becomes a task
-(``path``, fitted by the degree-9 B-spline) re-timed slosh-free by the virtual tray in the same
-duration; both, theirs (the commanded poses with their own timing, their tilt included) and ours, run
+(``path``, fitted by the penalised degree-9 B-spline) re-timed slosh-free by the virtual tray in the
+same duration, on the path time law (:mod:`sloshtray.control.task.path_time_law`: slow in the bends,
+mode 3, which the tray does not control, left at rest; ``--ramp F``: the cruise law instead); both, theirs (the commanded poses with their own timing, their tilt included) and ours, run
 through the same ``cylinder49`` model (the measured cylinder: R = 49 mm, h = 78 mm):
 
 - linear: the linear model of both horizontal axes under each sampled motion
@@ -70,7 +71,8 @@ def upstream(
     model: PendulumModel, stem: str, scale: float, ramp: float | None = None
 ) -> tuple[SpatialPlan, Task]:
     """Theirs (the upstream timing, as given) of one path scaled by ``scale`` and centred on CENTRE,
-    and the task of its geometry in the same duration (on the cruise law of ``ramp`` x T ramps)."""
+    and the task of its geometry in the same duration (on the path time law, or the cruise law of
+    ``ramp`` x T ramps)."""
     t, positions, rotations = read_poses(TRACES / f"{stem}_trajectory.csv")
     first, last = moving_span(positions, rotations)
     dt = float(t[1] - t[0])
@@ -181,7 +183,9 @@ def _fraction(ratio: float) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--scale", type=float, default=SCALE)
-    parser.add_argument("--ramp", type=float, default=None, help="cruise time law ramp fraction")
+    parser.add_argument(
+        "--ramp", type=float, default=None, help="the cruise time law's ramp fraction"
+    )
     parser.add_argument("--stems", default=None, help="comma list (default: all six)")
     parser.add_argument("--linear", action="store_true", help="the linear model only (no MuJoCo)")
     parser.add_argument("--physics-rate", type=float, default=PHYSICS_RATE, help="MuJoCo [Hz]")
