@@ -96,6 +96,7 @@ def _arm_spec(robot: RobotDescription) -> mujoco.MjSpec:
 
 
 def checked_rotation(rotation: npt.ArrayLike, field: str) -> np.ndarray:
+    """``rotation`` as a 3x3 rotation matrix; InputError naming ``field`` otherwise."""
     matrix = np.asarray(rotation, dtype=float)
     if (
         matrix.shape != (3, 3)
@@ -117,4 +118,5 @@ def limit_note(ik_model: mujoco.MjModel, q: np.ndarray) -> str:
 
 
 def format_vector(values: Sequence[float] | np.ndarray) -> str:
+    """Numbers as '(a, b, c)' with three decimals, for the sentences of a refusal."""
     return "(" + ", ".join(f"{value:.3f}" for value in np.asarray(values)) + ")"

@@ -43,6 +43,7 @@ class SampleVelocityLimit(mink.VelocityLimit):
 
 
 def tool_task(position: np.ndarray, rotation: np.ndarray) -> mink.FrameTask:
+    """mink's pose task of the tool site at a target (world position [m], tool-to-world rotation)."""
     task = mink.FrameTask(
         TOOL_SITE, "site", position_cost=1.0, orientation_cost=1.0, lm_damping=1.0
     )
@@ -64,4 +65,5 @@ def tool_tasks(
 
 
 def se3(position: np.ndarray, rotation: np.ndarray) -> mink.SE3:
+    """The pose (position [m], rotation matrix) as mink's SE3."""
     return mink.SE3.from_rotation_and_translation(mink.SO3.from_matrix(rotation), position)
