@@ -184,8 +184,10 @@ class EpisodeSetup:
         dt = float(trajectory.t[1] - trajectory.t[0])
         if samples is None:
             seed = robot.home if placement is not None else task_seed(robot.home, positions[0])
-            q_start = self.start_configuration(positions[0], rotations[0], seed)
-            joints = track_with_spline(self.ik_model, positions, rotations, dt, q_start=q_start)
+            q_first = self.start_configuration(positions[0], rotations[0], seed)
+            joints = track_with_spline(
+                self.ik_model, positions, rotations, dt, seed, q_first=q_first
+            )
         else:
             joints = joint_trajectory_from_samples(self.ik_model, *samples, positions, rotations)
         speed_ratio = check_joint_speeds(joints, robot)

@@ -19,6 +19,7 @@ import numpy as np
 
 _OBJ = mujoco.mjtObj
 _MOVING = (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))
+_IDENTITY_QUATERNION = np.array([1.0, 0.0, 0.0, 0.0])
 
 
 def frame_poses(
@@ -110,9 +111,11 @@ def _chain_poses(
     rows = q.shape[0]
     poses = {0: (np.zeros((rows, 3)), np.tile(np.eye(3), (rows, 1, 1)))}  # the world
     for body in path:
-        parent_position, parent_rotation = poses[int(model.body_parentid[body])]
-        position = parent_position + _turn(parent_rotation, model.body_pos[body])
-        rotation = _compose(parent_rotation, _quaternion_matrix(model.body_quat[body]))
+        position, rotation = poses[int(model.body_parentid[body])]
+        if model.body_pos[body].any():
+            position = position + _turn(rotation, model.body_pos[body])
+        if not np.array_equal(model.body_quat[body], _IDENTITY_QUATERNION):
+            rotation = _compose(rotation, _quaternion_matrix(model.body_quat[body]))
         first = int(model.body_jntadr[body])
         for joint in range(first, first + int(model.body_jntnum[body])):
             address = model.jnt_qposadr[joint]
@@ -121,19 +124,10 @@ def _chain_poses(
             if int(model.jnt_type[joint]) == int(mujoco.mjtJoint.mjJNT_SLIDE):
                 position = position + amount[:, None] * _turn(rotation, unit)
                 continue
+            turned = _turned(rotation, unit, amount)
             anchor = model.jnt_pos[joint]
-            # R·Rot(axis, θ) = R + sin θ·(R K) + (1 − cos θ)·(R K²) (Rodrigues, K the axis' cross
-            # matrix): two constant products for all rows, then scalars per row.
-            cross = np.array(
-                [[0.0, -unit[2], unit[1]], [unit[2], 0.0, -unit[0]], [-unit[1], unit[0], 0.0]]
-            )
-            sine, versine = np.sin(amount)[:, None], (1.0 - np.cos(amount))[:, None]
-            turned = (
-                rotation.reshape(rows, 9)
-                + sine * _compose(rotation, cross).reshape(rows, 9)
-                + versine * _compose(rotation, cross @ cross).reshape(rows, 9)
-            ).reshape(rows, 3, 3)
-            position = position + _turn(rotation, anchor) - _turn(turned, anchor)
+            if anchor.any():  # the hinge's axis runs through the anchor, not the body's origin
+                position = position + _turn(rotation, anchor) - _turn(turned, anchor)
             rotation = turned
         poses[body] = position, rotation
     offsets = _frame_offsets(model, kind, ids)
@@ -148,6 +142,31 @@ def _chain_poses(
         positions[:, column] = position + _turn(rotation, offset)
         rotations[:, column] = _compose(rotation, _quaternion_matrix(quaternion))
     return positions, rotations
+
+
+def _turned(rotations: np.ndarray, unit: np.ndarray, angles: np.ndarray) -> np.ndarray:
+    """Rows R (T, 3, 3) turned about the unit axis (3,) of their frame by angles (T,): R·Rot(axis, θ).
+
+    About a frame axis e_i two columns mix (a, b the next axes in cyclic order):
+    c_a' = cos θ c_a + sin θ c_b, c_b' = cos θ c_b − sin θ c_a. About any other axis, Rodrigues:
+    R + sin θ·(R K) + (1 − cos θ)·(R K²), K the axis' cross matrix (two constant products)."""
+    nonzero = np.flatnonzero(unit)
+    if nonzero.size == 1:
+        axis = int(nonzero[0])
+        a, b = (axis + 1) % 3, (axis + 2) % 3
+        sine, cosine = np.sin(unit[axis] * angles)[:, None], np.cos(angles)[:, None]
+        turned = rotations.copy()
+        turned[:, :, a] = cosine * rotations[:, :, a] + sine * rotations[:, :, b]
+        turned[:, :, b] = cosine * rotations[:, :, b] - sine * rotations[:, :, a]
+        return turned
+    rows = rotations.shape[0]
+    cross = np.array([[0.0, -unit[2], unit[1]], [unit[2], 0.0, -unit[0]], [-unit[1], unit[0], 0.0]])
+    sine, versine = np.sin(angles)[:, None], (1.0 - np.cos(angles))[:, None]
+    return (
+        rotations.reshape(rows, 9)
+        + sine * _compose(rotations, cross).reshape(rows, 9)
+        + versine * _compose(rotations, cross @ cross).reshape(rows, 9)
+    ).reshape(rows, 3, 3)
 
 
 def _looped_poses(

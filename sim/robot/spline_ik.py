@@ -67,12 +67,19 @@ def track_with_spline(
     dt: float,
     q_start: npt.ArrayLike,
     bound: SplineBound | None = None,
+    q_first: np.ndarray | None = None,
 ) -> JointTrajectory:
     """Joint trajectory through the target tool poses (see the module docstring); same contract as
-    :func:`track_tool_trajectory`, with the pose errors within ``bound`` at every sample."""
+    :func:`track_tool_trajectory`, with the pose errors within ``bound`` at every sample.
+
+    ``q_first``: the start configuration at the first target, solved from ``q_start`` already (an
+    episode setup keeps it: ``EpisodeSetup.start_configuration``); default: solved here."""
     bound = bound or SplineBound()
     target_positions, target_rotations = check_tool_targets(positions, rotations, dt)
-    q_first = solve_start_configuration(ik_model, target_positions[0], target_rotations[0], q_start)
+    if q_first is None:
+        q_first = solve_start_configuration(
+            ik_model, target_positions[0], target_rotations[0], q_start
+        )
     first, last = _moving_interval(target_positions, target_rotations)
     if first == last:  # the targets stand still
         q = np.tile(q_first, (target_positions.shape[0], 1))
