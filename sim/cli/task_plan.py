@@ -55,7 +55,8 @@ def _print(plan: SpatialPlan) -> None:
         rows.append(
             (
                 "elevation [mm]",
-                f"peak {s['peak_elevation_mm']:.3g}, residual {s['residual_elevation_mm']:.3g}",
+                f"peak {s['peak_elevation_mm']:.3g}, residual {s['residual_elevation_mm']:.3g}"
+                " (linear check in the design's tilt φ)",
             )
         )
     for label, value in rows:
