@@ -144,7 +144,7 @@ def _publish(tmp_name: str, target: Path, now: bool) -> None:
         os.replace(tmp_name, target)
 
 
-def _naming(error: OSError, target: Path, tmp_name: str | None = None) -> OSError:
+def named_os_error(error: OSError, target: PathLike, tmp_name: str | None = None) -> OSError:
     """The OSError naming the output (a write error names no file, a failed move the temporary)."""
     if error.filename is None or error.filename == tmp_name:
         return type(error)(error.errno, error.strerror or str(error), str(target))
@@ -167,7 +167,7 @@ def _temporary(target: Path, suffix: str, now: bool) -> Iterator[str]:
         _publish(tmp_name, target, now)
     except OSError as exc:
         _remove(tmp_name)
-        raise _naming(exc, target, tmp_name) from exc
+        raise named_os_error(exc, target, tmp_name) from exc
     except BaseException:
         _remove(tmp_name)
         raise
@@ -187,7 +187,7 @@ def atomic_output(path: PathLike, mode: str = "w", *, now: bool = False) -> Iter
             with open(target, mode) as handle:
                 yield handle
         except OSError as exc:
-            raise _naming(exc, target) from exc
+            raise named_os_error(exc, target) from exc
         return
     with _temporary(target, ".part", now) as tmp_name, open(tmp_name, mode) as handle:
         yield handle
@@ -206,7 +206,7 @@ def atomic_path(path: PathLike) -> Iterator[Path]:
         try:
             yield target
         except OSError as exc:
-            raise _naming(exc, target) from exc
+            raise named_os_error(exc, target) from exc
         return
     with _temporary(target, f".part{target.suffix}", now=False) as tmp_name:
         yield Path(tmp_name)

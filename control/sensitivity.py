@@ -20,14 +20,18 @@ from sloshtray.control.trajectory_check import evaluate_trajectory
 from sloshtray.errors import InputError
 from sloshtray.identification.pendulum_model import Pendulum, PendulumModel
 
+MAX_FREQUENCY_ERROR = 10.0  # a first frequency 11 times the model's is another container
 INSENSITIVITY_FRACTION = 0.05  # of upright's residual: the band's threshold (input shaping's 5 %)
 
 
 def with_frequency_error(model: PendulumModel, error: float) -> PendulumModel:
     """The model whose first pendulum swings at ω_1 (1 + ``error``): its rod l_1 → l_1/(1 + ε)²,
     the hinge L_1 kept (the mass moves with the rod), everything else unchanged."""
-    if not np.isfinite(error) or error <= -1:
-        raise InputError(f"The frequency error must be a finite number above -1, not {error!r}.")
+    if not -1 < error <= MAX_FREQUENCY_ERROR:
+        raise InputError(
+            f"The frequency error must lie above -1 and at most {MAX_FREQUENCY_ERROR:g} (a first "
+            f"frequency {1 + MAX_FREQUENCY_ERROR:g} times the model's), not {error!r}."
+        )
     first = model.pendulums[0]
     changed = Pendulum(first.m, first.L, first.l / (1.0 + error) ** 2)
     return dataclasses.replace(model, pendulums=(changed, *model.pendulums[1:]))

@@ -197,6 +197,10 @@ def read_csv(path: str | os.PathLike[str], g: float = DEFAULT_GRAVITY) -> Trajec
     end = _end_of_move(columns)
     if end == 0:
         raise InputError(f"The trajectory in {str(path)!r} does not move.")
+    if end < 2:  # the jerk's second-order differences need three samples of the move
+        raise InputError(
+            f"The move in {str(path)!r} ends at row {end + 1}; it needs three samples or more."
+        )
     move = slice(0, end + 1)
 
     def jerk(acceleration: np.ndarray) -> np.ndarray:

@@ -182,3 +182,46 @@ def test_a_broken_cache_warns_once_and_never_fails(tmp_path, read_only_folder):
             cache.store("k", model, arrays)
         assert len(caught) == 1 and str(directory) in str(caught[0].message)
         assert "computed anyway" in str(caught[0].message)
+
+
+def test_task_lists_take_a_negative_first_value_and_refuse_what_numbers_refuse(
+    record, tmp_path, capsys
+):
+    from sloshtray.sim.cli import build_parser
+
+    # '-0.15,0.2,0.25' is a value, not an option (argparse alone took only a single number).
+    words = [
+        "--start",
+        "-0.15,0.2,0.25",
+        "--via",
+        "-0.1,0.2,0.25;0,0.3,0.25",
+        "--goal",
+        "0,0.4,0.2",
+    ]
+    args = build_parser("plan").parse_args(["plan", "m.json", *words])
+    assert args.start == [-0.15, 0.2, 0.25] and args.via == [[-0.1, 0.2, 0.25], [0, 0.3, 0.25]]
+    path = tmp_path / "m.json"
+    path.write_text(json.dumps(record))
+    plan = ["plan", str(path), "--start", "0,0.3,0.25", "--duration", "2"]
+    _refused([*plan, "--goal", "1_6,0.3,0.25"], capsys, "--goal", "'1_6'")
+    _refused([*plan, "--goal", "1e308,0.3,0.25"], capsys, "'goal'", "±1000 m", "1e+308")
+    csv = tmp_path / "p.csv"
+    csv.write_text("t,x,y,z\n0,0,0,0\n1,1e308,0,0\n2,0.2,0.05,0\n")
+    _refused([*plan, "--path", str(csv)], capsys, "p.csv'", "±1000 m")  # was a scipy traceback
+    csv.write_text("t,x,y,z\n0,0,0,0\n1,0.1,0,0\n2,0.2,0.05,0\n")
+    task = tmp_path / "t.toml"
+    task.write_text('start = [-0.1, 0.3, 0.25]\npath = "p.csv"\nscale = 1e308\nduration = 2\n')
+    _refused(["plan", str(path), "--task", str(task)], capsys, "scale 1e+308", "±1000 m")
+    assert sorted(os.listdir(tmp_path)) == ["m.json", "p.csv", "t.toml"]
+
+
+def test_a_two_sample_move_and_a_huge_frequency_error_are_one_sentence(record, tmp_path, capsys):
+    path = tmp_path / "m.json"
+    path.write_text(json.dumps(record))
+    csv = tmp_path / "move.csv"  # moves between its first two rows only (was a numpy traceback)
+    rows = ["t,x_P,xd_P,xdd_P,phi,phid,phidd,x_O,z_O"]
+    rows += [f"{0.002 * k},{min(k, 1) * 1e-6},0,0,0,0,0,{min(k, 1) * 1e-6},0" for k in range(4)]
+    csv.write_text("\n".join(rows) + "\n")
+    _refused(["evaluate", str(csv), str(path)], capsys, "'", "ends at row 2", "three samples")
+    robustness = ["robustness", str(path), "--method", "tray", "--damping", "0"]
+    _refused([*robustness, "--frequency-error", "1e308"], capsys, "frequency error", "1e+308")

@@ -2,6 +2,7 @@
 or lose points (issue 16, class 8), and an episode that cannot follow its plan (class 12)."""
 
 import os
+import resource
 
 import pytest
 from units_check import assert_units_declared
@@ -83,3 +84,41 @@ def test_an_episode_that_cannot_follow_its_plan_fails_in_its_exit_status(tmp_pat
     assert "the joint torques saturate" in err and "exceeds --max-tracking-error 1 mm" in err
     assert record.exists()  # the figures are kept for inspection; the status says they failed
     assert_units_declared(record)  # the episode JSON states the unit of each of its numbers
+
+
+def test_a_sweep_file_that_is_not_text_or_stops_growing_is_named_and_resumed_whole(
+    model_file, tmp_path, capsys
+):
+    out = tmp_path / "s.csv"
+    out.write_bytes(b"\xff\xfe not a sweep\n")
+    assert _sweep(model_file, out, "--duration", "1.6") == 2
+    assert "s.csv' is not UTF-8" in capsys.readouterr().err  # was a UnicodeDecodeError traceback
+    assert out.read_bytes() == b"\xff\xfe not a sweep\n"
+    assert _sweep(model_file, "/dev/full", "--duration", "1.6") == 2
+    assert "'/dev/full': No space left" in capsys.readouterr().err  # it named no file
+    out.unlink()
+    assert _sweep(model_file, out, "--duration", "1.6") == 0
+    first = read_rows(out)
+    soft, hard = resource.getrlimit(resource.RLIMIT_FSIZE)
+    resource.setrlimit(resource.RLIMIT_FSIZE, (out.stat().st_size + 100, hard))  # full mid-row
+    durations = ["--duration", "1.4,1.5,1.6,1.7"]
+    try:
+        assert _sweep(model_file, out, *durations) == 2
+    finally:
+        resource.setrlimit(resource.RLIMIT_FSIZE, (soft, hard))
+    assert "s.csv': File too large" in capsys.readouterr().err
+    assert read_rows(out) == first and not out.read_text().endswith("\n")  # a torn second row
+    assert _sweep(model_file, out, *durations) == 0
+    assert "3 computed, 1 already in" in capsys.readouterr().err
+    rows = read_rows(out)
+    assert rows[0] == first[0] and [r["duration"] for r in rows] == ["1.6", "1.4", "1.5", "1.7"]
+
+
+def test_a_task_sweep_refuses_to_resume_when_its_path_file_changed(model_file, tmp_path, capsys):
+    path, task, out = tmp_path / "p.csv", tmp_path / "t.toml", tmp_path / "s.csv"
+    path.write_text("t,x,y,z\n0,0,0,0\n1,0.1,0,0\n2,0.2,0.05,0\n")
+    task.write_text('start = [-0.1, 0.3, 0.25]\npath = "p.csv"\nduration = 2\n')
+    assert _sweep(model_file, out, "--task", str(task), "--duration", "2") == 0
+    path.write_text("t,x,y,z\n0,0,0,0\n1,0.1,0,0\n2,0.2,-0.05,0\n")  # the same length, mirrored
+    assert _sweep(model_file, out, "--task", str(task), "--duration", "2") == 2
+    assert "was written with task = t-" in capsys.readouterr().err  # it took the old row as done

@@ -38,6 +38,7 @@ from sloshtray.resources import asset_path
 
 DEFAULT_TOLERANCE = 0.005  # [m]
 MAX_YAW = 2 * np.pi  # [rad] each yaw angle of a task lies within one turn of zero
+MAX_COORDINATE = 1e3  # [m] far beyond any arm, so that a task's lengths stay finite in its sums
 _FIELDS = (
     "start",
     "goal",
@@ -78,9 +79,10 @@ def _point(name: str, value: Any) -> np.ndarray:
         point = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
         point = np.zeros(0)
-    if point.shape != (3,) or not np.all(np.isfinite(point)):
+    if point.shape != (3,) or not np.all(np.abs(point) <= MAX_COORDINATE):
         raise InputError(
-            f"The task field '{name}' must be 3 finite coordinates [m], not {value!r}."
+            f"The task field '{name}' must be 3 coordinates within ±{MAX_COORDINATE:g} m, "
+            f"not {value!r}."
         )
     return point
 
@@ -185,6 +187,11 @@ def task_from_mapping(
         samples = samples[0] + scale * (samples - samples[0])
         if "start" in fields:
             samples = samples - samples[0] + _point("start", fields["start"])
+        if not np.all(np.abs(samples) <= MAX_COORDINATE):
+            raise InputError(
+                f"The path {str(fields['path'])!r} (scale {scale:g}) reaches beyond "
+                f"±{MAX_COORDINATE:g} m; a task's points lie within that."
+            )
         geometric = fitted_to_samples(samples)
         start, goal = geometric.points[0], geometric.points[-1]
         if "goal" in fields and np.linalg.norm(_point("goal", fields["goal"]) - goal) > 1e-3:
@@ -218,6 +225,14 @@ def task_file(spec: str) -> Path:
     """The file of a task: the preset ``assets/tasks/NAME.toml``, else the path ``spec``."""
     preset = asset_path("tasks", f"{spec}.toml")
     return preset if preset.is_file() else Path(spec)
+
+
+def task_content(path: Path) -> bytes:
+    """The bytes that make a task file's task: the TOML and the path CSV it names, if any (a sweep
+    resumes only on the same content)."""
+    text = path.read_bytes()
+    fields = tomllib.loads(text.decode("utf-8"))
+    return text + ((path.parent / str(fields["path"])).read_bytes() if "path" in fields else b"")
 
 
 def load_task(spec: str) -> Task:

@@ -15,6 +15,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from sloshtray.arguments import finite_float
 from sloshtray.control.plan_options import move_duration
 from sloshtray.errors import InputError
 
@@ -23,12 +24,7 @@ if TYPE_CHECKING:  # light on purpose: the plan command's parser declares these 
 
 
 def _numbers(text: str) -> list[float]:
-    try:
-        return [float(v) for v in text.split(",")]
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected comma-separated numbers, got {text!r}"
-        ) from None
+    return [finite_float(v) for v in text.split(",")]
 
 
 def _points(text: str) -> list[list[float]]:

@@ -53,12 +53,22 @@ def build_parser(only: str | None = None):  # -> argparse.ArgumentParser (import
     """
     import argparse
     import importlib
+    import re
 
     from sloshtray.arguments import harden, positive_float
     from sloshtray.sizes import DEFAULT_MEMORY_LIMIT
 
     class OneSentenceParser(argparse.ArgumentParser):
-        """An argparse parser whose errors are one line, like every other failure (no usage)."""
+        """An argparse parser whose errors are one line, like every other failure (no usage).
+
+        A word that starts with '-' and a digit is a value, lists included (``--start
+        -0.15,0.2,0.25``, ``--via "-0.1,0.3,0.2;0,0.4,0.2"``, ``--frequency-error -5:5:11``): no
+        option starts with a digit, and argparse alone takes only a single number for a value.
+        """
+
+        def __init__(self, *args, **kwargs) -> None:
+            super().__init__(*args, **kwargs)
+            self._negative_number_matcher = re.compile(r"^-\.?[0-9][0-9.eE:,;+-]*$")
 
         def error(self, message: str) -> NoReturn:
             self.exit(2, f"{self.prog}: error: {message}\n")

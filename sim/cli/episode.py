@@ -74,7 +74,7 @@ def add_task_arguments(parser: argparse.ArgumentParser) -> None:
         type=float_list,
         default=None,
         help="x,y,z of the container origin at the start [m], robot base frame (default: the "
-        "robot's task line; write --start=-0.2,0.3,0.25 when the first value is negative)",
+        "robot's task line)",
     )
     parser.add_argument("--direction", type=float_list, default=None, help="x,y of the motion")
     parser.add_argument("--wall-thickness", type=float, default=defaults.WALL_THICKNESS)

@@ -13,7 +13,6 @@ import argparse
 import csv
 import io
 import math
-import re
 import sys
 from typing import Any
 
@@ -29,8 +28,6 @@ HELP = "sensitivity curves: residual slosh against frequency and fill error, per
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """MODEL, the error grids, the methods, damping, the task and the outputs."""
     d = defaults
-    # Lists like -5:5:11 or -0.01,0.01 are values, not options (no option here starts with a digit).
-    parser._negative_number_matcher = re.compile(r"^-[0-9.][0-9.eE:,+-]*$")
     parser.add_argument("model", metavar="MODEL", help="model JSON, or container preset/file")
     parser.add_argument(
         "--frequency-error",

@@ -27,7 +27,7 @@ from typing import Any
 from sloshtray.control.maneuvers import Design, design
 from sloshtray.control.planner import Plan, plan_maneuver
 from sloshtray.control.task.spatial_plan import SpatialPlan, plan_task
-from sloshtray.control.task.task import load_task
+from sloshtray.control.task.task import load_task, task_content
 from sloshtray.control.validation.fe_check import validate_plan
 from sloshtray.defaults import CONTROL_MODES, PHYSICS_RATE, SAMPLE_RATE
 from sloshtray.errors import SloshtrayError
@@ -128,7 +128,7 @@ def open_sweep_store(
     if options.sim:
         fixed["robot"] = options.robot
     if options.task is not None:  # the task's name and content: a resume never mixes two tasks
-        text = Path(options.task).read_bytes()
+        text = task_content(Path(options.task))
         fixed["task"] = f"{Path(options.task).stem}-{hashlib.sha256(text).hexdigest()[:12]}"
     return SweepStore(path, columns, fixed)
 

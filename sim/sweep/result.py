@@ -39,6 +39,8 @@ class SweepResult:
     def read(cls, path: str | os.PathLike[str]) -> SweepResult:
         """The sweep file at ``path``."""
         lines = Path(path).read_text().splitlines(keepends=True)
+        if lines and not lines[-1].endswith("\n"):  # torn by a crash: not a row (resume cuts it)
+            lines.pop()
         head = list(itertools.takewhile(lambda line: line.startswith("#"), lines))
         table = list(csv.reader(io.StringIO("".join(lines[len(head) :]))))
         columns = tuple(table[0]) if table else ()

@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import IO, Any
 
 from sloshtray.errors import InputError
-from sloshtray.files import csv_header, read_csv_header
+from sloshtray.files import csv_header, named_os_error, read_csv_header
 from sloshtray.sim.sweep.grid import INPUT_COLUMNS, SweepPoint, format_value
 
 SCHEMA = "sloshtray.sweep/2"
@@ -88,7 +88,13 @@ class SweepStore:
         self.close()
 
     def _read_existing(self) -> None:
-        text = self.path.read_text()
+        try:
+            text = self.path.read_text(encoding="utf-8")
+        except UnicodeDecodeError:
+            raise InputError(
+                f"The sweep file '{self.path}' is not UTF-8 text, so not a sweep to resume; give "
+                "another --out or remove it."
+            ) from None
         lines = text.splitlines()
         head = list(itertools.takewhile(lambda line: line.startswith("#"), lines))
         schema = read_csv_header(head).get("schema", SCHEMA)
@@ -105,8 +111,9 @@ class SweepStore:
             )
         if not text.endswith("\n"):
             # A crash during a write left a torn line: drop it, its point will be computed again.
+            # Cut in place (rewriting the file would put every row at risk of the next crash).
             text = text[: text.rfind("\n") + 1]
-            self._write_text(text, "w")
+            os.truncate(self.path, len(text.encode()))
             rows = rows[:-1]
         for line, row in enumerate(rows[1:], start=2 + len(head)):
             if len(row) != len(self.columns):
@@ -148,10 +155,13 @@ class SweepStore:
         return buffer.getvalue()
 
     def _write_text(self, text: str, mode: str) -> None:
-        with self.path.open(mode) as handle:
-            handle.write(text)
-            handle.flush()
-            os.fsync(handle.fileno())
+        try:
+            with self.path.open(mode, encoding="utf-8") as handle:
+                handle.write(text)
+                handle.flush()
+                os.fsync(handle.fileno())
+        except OSError as exc:  # a full disk names no file; the sentence names the sweep's
+            raise named_os_error(exc, self.path) from exc
 
 
 def _cell(value: Any) -> str:
