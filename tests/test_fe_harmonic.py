@@ -6,7 +6,7 @@ from scipy.sparse.linalg import spsolve
 
 from sloshtray.errors import InputError
 from sloshtray.identification import analytic
-from sloshtray.identification.fe import model as fe_model
+from sloshtray.identification.fe import surface_route
 from sloshtray.identification.fe.harmonic_response import harmonic_response
 from sloshtray.identification.fe.model import build_fe_model
 from sloshtray.identification.fe.sloshing_modes import model_modes
@@ -55,7 +55,7 @@ def test_sparse_route_equals_the_condensation(monkeypatch):
     the same transfer functions and elevations as the exact condensation, to round-off."""
     omega = 2 * np.pi * np.linspace(0.1, 5.0, 25)  # up to past the second m = 1 mode
     complete = harmonic_response(build_fe_model(load_container("cylinder"), "3d", 0.012), omega, -H)
-    monkeypatch.setattr(fe_model, "DENSE_SURFACE_LIMIT", 0)
+    monkeypatch.setattr(surface_route, "DENSE_SURFACE_LIMIT", 0)
     fe = build_fe_model(load_container("cylinder"), "3d", 0.012)
     sparse = harmonic_response(fe, omega, -H)
     assert isinstance(fe.modal_basis(0), SparseModalBasis)

@@ -13,7 +13,7 @@ from sloshtray.control.planner import plan_maneuver
 from sloshtray.control.validation.fe_check import nrmse
 from sloshtray.errors import InputError
 from sloshtray.identification.analytic import cylinder_model
-from sloshtray.identification.fe import model as fe_model
+from sloshtray.identification.fe import surface_route
 from sloshtray.identification.fe.harmonic_response import harmonic_response
 from sloshtray.identification.fe.hht_integrator import (
     HHTIntegrator,
@@ -286,8 +286,8 @@ def test_sparse_modes_route_matches_the_complete_condensation(monkeypatch):
     complete = simulate_fe_transient(
         build_fe_model(load_container("cylinder"), "3d", 0.012), *motion, steps_per_period=64
     )
-    monkeypatch.setattr(fe_model, "DENSE_SURFACE_LIMIT", 0)
-    monkeypatch.setattr(fe_model, "SPARSE_SHARE", 1.0)
+    monkeypatch.setattr(surface_route, "DENSE_SURFACE_LIMIT", 0)
+    monkeypatch.setattr(surface_route, "SPARSE_SHARE", 1.0)
     model = build_fe_model(load_container("cylinder"), "3d", 0.012)
     sparse = simulate_fe_transient(model, *motion, steps_per_period=64)
     basis = model.modal_basis(0)

@@ -4,6 +4,9 @@ mesh is warned about with its expected error (issue 16, class 5)."""
 import pytest
 
 from sloshtray.identification.analytic import cylinder_model
+from sloshtray.identification.fe import surface_route
+from sloshtray.identification.fe.memory_estimate import check_fe_memory, fe_memory
+from sloshtray.identification.geometry.container import load_container
 from sloshtray.identification.model_json import write_model
 from sloshtray.sim.cli import main
 from sloshtray.sizes import check_memory
@@ -53,6 +56,26 @@ def test_an_episode_of_days_of_physics_is_refused_before_any_work(tmp_path, caps
 def test_a_tenth_of_a_millimetre_mesh_is_refused_before_meshing(capsys):
     _refused(["modes", "martini", "--mesh-size", "1e-5"], capsys, "mesh_size 1e-05 m", "GB")
     _refused(["identify", "martini", "--mesh-size", "1e-5"], capsys, "GB")
+
+
+def test_a_3d_mesh_beyond_the_machine_is_refused_and_2_mm_meshes_are_not(
+    tmp_path, capsys, monkeypatch
+):
+    """0.2 mm of the cylinder (~1e8 tetrahedra) is refused from the estimate before meshing, with no
+    file; 2 mm meshes are not: their large free surfaces take the sparse route, which never forms the
+    dense surface map, and the estimate counts the route taken (the Martini glass's at 2 mm: 1.1 GB;
+    with the dense map it would be 3.8 GB, near the default limit of 4 GB)."""
+    out = tmp_path / "model.json"
+    identify = ["identify", "cylinder", "--model", "3d", "--no-cache", "--out", str(out)]
+    _refused([*identify, "--mesh-size", "0.0002"], capsys, "volume mesh of 'cylinder'", "GB")
+    assert not out.exists()
+    martini = load_container("martini")
+    for container in (load_container("cylinder"), martini):
+        check_fe_memory(container, "3d", 0.002)
+    _, sparse = fe_memory(martini, "3d", 0.002)
+    monkeypatch.setattr(surface_route, "DENSE_SURFACE_LIMIT", float("inf"))
+    _, dense = fe_memory(martini, "3d", 0.002)
+    assert sparse < 0.3 * dense
 
 
 def test_huge_lists_and_profiles_are_refused(model_file, tmp_path, capsys):

@@ -75,12 +75,47 @@ def test_wall_elevation_output_reproduces_the_fe_within_5_percent(result):
 
 def test_modal_route_agrees_with_the_fit(result, liquid_mass):
     from sloshtray.identification.fe.model import build_fe_model
+    from sloshtray.identification.fe.sloshing_modes import model_modes
     from sloshtray.identification.fit.modal_estimate import modal_pendulums
 
     fe = build_fe_model(load_container("cylinder"), mesh_size=0.002)
-    masses, hinges = modal_pendulums(fe)
+    masses, hinges = modal_pendulums(model_modes(fe, 3))
     analytic_masses = analytic.cylinder_pendulum_masses(R, H, 3, liquid_mass)
     assert np.allclose(masses[:3], analytic_masses, rtol=1e-3)
     assert np.allclose(hinges[:3], analytic.cylinder_hinge_depths(R, H, 3), rtol=0, atol=1e-5)
     # the SLSQP fit lands near the modal masses of the modes it represents best
     assert np.allclose(result.model.masses[:2], masses[:2], rtol=0.01)
+
+
+def test_sparse_route_identifies_what_the_dense_condensation_does(monkeypatch):
+    """identify --model 3d on a large free surface takes the sparse modes (``surface_route``); forced
+    on a small mesh (231 surface DOFs, 165 sparse modes), its modes, FE data and fitted model are the
+    dense condensation's: the modes and transfer functions to round-off (measured 4e-15, 2e-14), the
+    SLSQP fit through them to its own sensitivity (masses 8e-10, hinge depths 1e-6)."""
+    from sloshtray.identification.fe import surface_route
+
+    dense = identify("cylinder", fe_model="3d", mesh_size=0.008, use_cache=False)
+    monkeypatch.setattr(surface_route, "DENSE_SURFACE_LIMIT", 0)
+    monkeypatch.setattr(surface_route, "SPARSE_SHARE", 1.0)
+    built = []
+    from sloshtray.identification.fe import model as fe_model
+
+    build = fe_model.build_fe_model
+    monkeypatch.setattr(
+        fe_model, "build_fe_model", lambda *a, **k: built.append(build(*a, **k)) or built[-1]
+    )
+    sparse = identify("cylinder", fe_model="3d", mesh_size=0.008, use_cache=False)
+    assert "condensation" not in built[0].__dict__  # the dense map was never formed
+    assert np.allclose(sparse.fe.mode_frequencies_hz, dense.fe.mode_frequencies_hz, rtol=1e-12)
+    assert np.array_equal(sparse.fe.excitable, dense.fe.excitable)
+    assert np.allclose(sparse.grid.frequencies_hz, dense.grid.frequencies_hz, rtol=1e-12)
+    for name in ("H_xx", "H_xphi", "H_phiphi"):
+        for grid in ("fit", "plot"):
+            a, b = getattr(getattr(sparse.fe, grid), name), getattr(getattr(dense.fe, grid), name)
+            assert np.max(np.abs(a - b)) < 1e-10 * np.max(np.abs(b)), (grid, name)
+    assert np.allclose(
+        sparse.fe.eta_sway, dense.fe.eta_sway, rtol=0, atol=1e-10 * np.abs(dense.fe.eta_sway).max()
+    )
+    assert np.allclose(sparse.model.masses, dense.model.masses, rtol=1e-7)
+    assert np.allclose(sparse.model.lengths, dense.model.lengths, rtol=1e-12)
+    assert np.allclose(sparse.model.hinge_depths, dense.model.hinge_depths, rtol=1e-5)

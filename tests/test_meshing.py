@@ -11,7 +11,8 @@ from test_containers import write_cup
 from sloshtray.errors import InputError
 from sloshtray.identification.geometry.container import load_container
 from sloshtray.identification.geometry.gmsh_session import gmsh_model
-from sloshtray.identification.geometry.meshing import default_mesh_size, meridian_mesh, volume_mesh
+from sloshtray.identification.geometry.mesh_size import default_mesh_size
+from sloshtray.identification.geometry.meshing import meridian_mesh, volume_mesh
 
 
 @Functional

@@ -29,16 +29,13 @@ from sloshtray.defaults import MODEL_KINDS
 from sloshtray.errors import InputError
 from sloshtray.identification.fe.axisymmetric import MeridianForms, check_azimuthal_order
 from sloshtray.identification.fe.condensation import SurfaceCondensation
+from sloshtray.identification.fe.memory_estimate import check_fe_memory
 from sloshtray.identification.fe.sparse_modes import SERIES_REACH, SparseModalBasis
+from sloshtray.identification.fe.surface_route import dense_surface
 from sloshtray.identification.fe.volume import VolumeDiscretisation
 from sloshtray.identification.geometry.container import Container
 from sloshtray.identification.geometry.meshing import meridian_mesh, volume_mesh
 from sloshtray.identification.pendulum_model import DEFAULT_DENSITY, DEFAULT_GRAVITY
-
-DENSE_SURFACE_LIMIT = 2500
-"""Surface DOFs up to which the lowest modes come from the dense condensation (cubic in them)."""
-SPARSE_SHARE = 0.25
-"""Largest share of the surface DOFs that the sparse route computes as modes (beyond: the condensation)."""
 
 
 class Discretisation(Protocol):
@@ -156,18 +153,18 @@ class FEModel:
 
     def modal_basis(self, count: int, reach: float = 0.0) -> SurfaceCondensation | SparseModalBasis:
         """At least the ``count`` lowest modes, and a transfer exact for μ = ω²/g up to ``reach``
-        [1/m]: the condensation when it exists, is small or most of its modes are asked for, else
-        the lowest modes by sparse shift-invert Lanczos (as many as that reach needs, Weyl's count
-        for a first guess; the largest basis is kept for later calls)."""
+        [1/m]: the condensation when it exists, or when ``surface_route.dense_surface`` chooses it,
+        else the lowest modes by sparse shift-invert Lanczos (as many as that reach needs, Weyl's
+        count for a first guess; the largest basis is kept for later calls)."""
         surface = self.surface_dofs.size
-        if "condensation" in self.__dict__ or surface <= DENSE_SURFACE_LIMIT:
+        if "condensation" in self.__dict__ or dense_surface(surface):
             return self.condensation
         count = max(count, _weyl_count(float(self.M_s.sum()), reach / SERIES_REACH, self.half))
         basis = self._sparse_cache[0] if self._sparse_cache else None
         while basis is None or basis.eigenvalues.size <= count or basis.reach < reach:
             if basis is not None and basis.eigenvalues.size > count:  # too few for the reach
                 count *= 2
-            if count > SPARSE_SHARE * surface:
+            if dense_surface(surface, count):
                 return self.condensation
             if basis is None:
                 basis = SparseModalBasis.of(self.K, self.M_s, self.surface_dofs, count)
@@ -200,6 +197,7 @@ def axisymmetric_orders(
             f"container {container.name!r} is of kind {container.kind!r}, which has no axisymmetric "
             "FE model: use the 3-D model (model='3d', on the command line --model 3d)."
         )
+    check_fe_memory(container, "axisymmetric", mesh_size)
     forms = MeridianForms.of_mesh(meridian_mesh(container, mesh_size))
 
     def of_order(azimuthal_order: int) -> FEModel:
@@ -234,6 +232,7 @@ def build_fe_model(
         order = check_azimuthal_order(azimuthal_order)
         return axisymmetric_orders(container, mesh_size)(order)
     half = bool(half)
+    check_fe_memory(container, model, mesh_size, half)
     try:
         mesh = volume_mesh(container, mesh_size, half)
     except InputError:

@@ -13,7 +13,6 @@ above the n-th frequency found; each (m, n) counts once, as in a symmetric half 
 from __future__ import annotations
 
 import itertools
-import math
 import sys
 from dataclasses import dataclass
 
@@ -21,15 +20,17 @@ import numpy as np
 from tqdm import tqdm
 
 from sloshtray.errors import InputError
+from sloshtray.identification.fe.condensation import SurfaceCondensation
+from sloshtray.identification.fe.memory_estimate import MESH_KIND as MESH_KIND
+from sloshtray.identification.fe.memory_estimate import check_fe_memory, check_mode_count
 from sloshtray.identification.fe.model import (
     FEModel,
     axisymmetric_orders,
     build_fe_model,
     check_model_kind,
 )
+from sloshtray.identification.fe.sparse_modes import SparseModalBasis
 from sloshtray.identification.geometry.container import Container
-from sloshtray.identification.geometry.meshing import default_mesh_size
-from sloshtray.sizes import check_memory
 
 # Participation (effective-mass share) above which sway/pitch excite a mode. The 3-D mesh's small
 # asymmetry leaks ~1e-5 into modes of other azimuthal orders; the excited ones are far above.
@@ -45,6 +46,8 @@ class SloshingMode:
     sway_participation: float  # m_n / m_liq
     pitch_participation: float  # share of the low-frequency pitch inertia about the origin
     effective_mass: float  # m_n = ρ (φ_n·b_x)² / λ_n [kg]
+    hinge_depth: float  # L_n = −(φ_n·t)/(φ_n·b_x) [m], t the torque about O (modal route; NaN or
+    # huge for a mode that sway does not excite)
     g: float
     surface_points: (
         np.ndarray
@@ -74,15 +77,31 @@ class SloshingMode:
 
 def model_modes(fe_model: FEModel, count: int) -> list[SloshingMode]:
     """The ``count`` lowest nonzero-frequency modes of one FE model, ascending."""
-    condensation = fe_model.modal_basis(count)
+    basis = fe_model.modal_basis(count)
+    return _modes_of(fe_model, basis, np.flatnonzero(~basis.zero_modes)[:count])
+
+
+def modes_up_to(fe_model: FEModel, frequency_hz: float, count: int = 0) -> list[SloshingMode]:
+    """Every nonzero-frequency mode of one FE model up to ``frequency_hz`` (and at least the ``count``
+    lowest), ascending, and the modes above them that its basis holds (``FEModel.modal_basis`` for
+    the reach ω²/g: the condensation's are all of them, a sparse basis's reach twice that eigenvalue)."""
+    basis = fe_model.modal_basis(count, reach=(2 * np.pi * frequency_hz) ** 2 / fe_model.g)
+    return _modes_of(fe_model, basis, np.flatnonzero(~basis.zero_modes))
+
+
+def _modes_of(
+    fe_model: FEModel, basis: SurfaceCondensation | SparseModalBasis, keep: np.ndarray
+) -> list[SloshingMode]:
+    """The modes ``keep`` (positions in the basis) with their participations and shapes."""
     rho, g = fe_model.density, fe_model.g
-    keep = np.flatnonzero(~condensation.zero_modes)[:count]
-    eigenvalues = condensation.eigenvalues[keep]
+    eigenvalues = basis.eigenvalues[keep]
     walls = np.column_stack([fe_model.force_x, fe_model.torque_y(0.0)])
-    participation = condensation.modal_loads(walls)[keep]  # (modes, 2)
-    pitch_inertia = rho * condensation.transfer(walls[:, 1], walls[:, 1], [0.0])[0, 0, 0]
+    participation = basis.modal_loads(walls)[keep]  # (modes, 2)
+    pitch_inertia = rho * basis.transfer(walls[:, 1], walls[:, 1], [0.0])[0, 0, 0]
     effective = rho * participation**2 / eigenvalues[:, None]
-    shapes = condensation.modes[:, keep]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        hinge_depths = -participation[:, 1] / participation[:, 0]
+    shapes = basis.modes[:, keep]
     modes = []
     for n, eigenvalue in enumerate(eigenvalues):
         shape = shapes[:, n] / shapes[np.argmax(np.abs(shapes[:, n])), n]
@@ -95,31 +114,13 @@ def model_modes(fe_model: FEModel, count: int) -> list[SloshingMode]:
                 if pitch_inertia
                 else 0.0,
                 effective_mass=float(effective[n, 0]),
+                hinge_depth=float(hinge_depths[n]),
                 g=g,
                 surface_points=fe_model.surface_points,
                 surface_shape=shape,
             )
         )
     return modes
-
-
-# Kept per mode: its surface shape and record; measured with tracemalloc on the Martini glass at the
-# default axisymmetric mesh (120 modes: 19 kB each, with the FE model of the last order).
-MODE_BYTES = 2e4
-MESH_KIND = {"axisymmetric": "meridian", "3d": "volume"}
-
-
-def check_mode_count(container: Container, count: int, model: str, mesh_size: float | None) -> None:
-    """Refuse (InputError) a mode count whose modes would not fit in the memory limit: the shapes
-    grow with the surface nodes, (default size / mesh size) per axis of the free surface."""
-    kind = MESH_KIND[model]
-    size = default_mesh_size(container, kind) if mesh_size is None else mesh_size
-    if not (isinstance(size, int | float) and math.isfinite(size) and size > 0):
-        return  # the mesher refuses it with its own sentence
-    per_mode = MODE_BYTES * (default_mesh_size(container, kind) / size) ** (
-        1 if model == "axisymmetric" else 2
-    )
-    check_memory(f"{count} modes of {container.name!r} at mesh size {size:g} m", count * per_mode)
 
 
 def compute_modes(
@@ -138,6 +139,7 @@ def compute_modes(
         raise InputError(f"count must be a whole number ≥ 1, got {count!r}.")
     count = int(count)
     check_mode_count(container, count, model, mesh_size)
+    check_fe_memory(container, model, mesh_size, modes=count)
     if model == "3d":
         return model_modes(build_fe_model(container, "3d", mesh_size, half=True), count)
     of_order = axisymmetric_orders(container, mesh_size)

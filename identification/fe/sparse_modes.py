@@ -13,7 +13,8 @@ that removes the computed modes,
 
 a series in (μ − σ)/(λ_(c+1) − σ) over the modes above the computed ones (c of them), one solve a
 term for all frequencies at once. It converges for μ below the next mode; ``transfer`` asks for μ up to
-``SERIES_REACH`` of the highest computed eigenvalue (the series then gains a factor 2 a term or more).
+``SERIES_REACH`` of the highest computed eigenvalue (the series then gains a factor 1/0.7 a term or
+more).
 """
 
 from __future__ import annotations
@@ -31,8 +32,12 @@ from sloshtray.identification.fe.condensation import symmetric_lu, zero_mode_mas
 _SHIFT = 1e-2
 """σ = −_SHIFT / L with L the free surface's size √(∫ dΓ): below the lowest sloshing mode (λ_1 L ~ 1-3),
 so K − σ M_s is positive definite; small, so the lowest modes are the best separated."""
-SERIES_REACH = 0.5
-"""Largest μ of ``transfer`` over the highest computed eigenvalue."""
+SERIES_REACH = 0.7
+"""Largest μ of ``transfer`` over the highest computed eigenvalue. Nearer 1 fewer modes reach a given
+μ (their count grows about as the square of the highest eigenvalue) and the series takes more terms
+(97 at 0.7), but it loses accuracy: on the 8 mm cylinder within 3e-13 of a direct solve at 0.5 and
+0.6, 2e-12 at 0.7, 5e-10 at 0.8. 0.7 takes a quarter off `identify --model 3d` of the 2 mm cylinder
+(34 s of CPU at load ~8 instead of 46 at 0.5)."""
 _SERIES_TOLERANCE = 1e-15
 """The series stops when its next term's vector, (μ − σ)^j y_j at the largest μ, is this fraction of
 y_0 (per load; y_0 holds the quasi-static interior response, the outputs are functionals of these)."""

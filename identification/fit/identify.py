@@ -27,9 +27,13 @@ from sloshtray.identification.pendulum_model import PendulumModel
 if TYPE_CHECKING:  # the FE stack is imported only to identify (a cached model needs none of it)
     from sloshtray.identification.fe.harmonic_response import HarmonicResponse
     from sloshtray.identification.fe.model import FEModel
+    from sloshtray.identification.fe.sloshing_modes import SloshingMode
 
 PLOT_POINTS = 150  # the paper's 150 harmonic frequencies (Sect. 5.2), for the plots
 PLOT_RANGE = 1.25  # plots reach this factor above the frequency of interest
+FIRST_MODES_PER_PENDULUM = (
+    10  # modes asked for first on a large free surface (doubled until N sway)
+)
 RECIPROCITY_TOLERANCE = 1e-6  # |H_xφ − H_φx| relative to max |H_xφ| before a warning
 
 
@@ -190,32 +194,21 @@ def _identify(
     pivot_height: float,
 ) -> IdentificationResult:
     from sloshtray.identification.fe.model import build_fe_model
-    from sloshtray.identification.fe.sloshing_modes import EXCITABLE_THRESHOLD, model_modes
+    from sloshtray.identification.fe.sloshing_modes import EXCITABLE_THRESHOLD
     from sloshtray.identification.fit.elevation_fit import fit_elevation_output
     from sloshtray.identification.fit.modal_estimate import modal_pendulums, modal_theta
     from sloshtray.identification.fit.pendulum_fit import fit_pendulum_model, pendulum_lengths
 
     n = settings.n_pendulums
     fe = build_fe_model(container, model=settings.fe_model, mesh_size=settings.mesh_size)
-    modes = model_modes(fe, fe.condensation.eigenvalues.size)  # the `modes` command's definitions
+    modes, grid = _fe_modes(fe, settings)  # the `modes` command's definitions
     frequencies = np.array([mode.frequency_hz for mode in modes])
     excitable = np.array([mode.excitable for mode in modes])  # the transfer functions peak there
     sway_excited = np.array([mode.sway_participation > EXCITABLE_THRESHOLD for mode in modes])
-    if np.count_nonzero(sway_excited) < n:  # a pendulum needs sway (the 45° cone has one such mode)
-        raise InputError(
-            f"Sway excites only {np.count_nonzero(sway_excited)} of the {len(modes)} FE modes "
-            f"computed, fewer than the {n} pendulums asked for; ask for at most "
-            f"{np.count_nonzero(sway_excited)}."
-        )
-    peaks = frequencies[excitable]
     pendulum_frequencies = frequencies[sway_excited][:n]
-    if settings.frequencies_hz is not None:
-        grid = user_grid(settings.frequencies_hz, peaks)
-    else:
-        grid = automatic_grid(peaks, pendulum_frequencies[-1], fmax_hz=settings.fmax_hz)
     data = _fe_data(fe, grid, pivot_height, frequencies, excitable)
     lengths = pendulum_lengths(2 * np.pi * pendulum_frequencies, container.g)
-    modal_masses, modal_hinges = modal_pendulums(fe)
+    modal_masses, modal_hinges = modal_pendulums(modes)
     modal_start = modal_theta(
         modal_masses[sway_excited][:n],
         modal_hinges[sway_excited][:n],
@@ -272,6 +265,40 @@ def _identify(
         identification=record,
     )
     return IdentificationResult(model, grid, scales, data, identifiability)
+
+
+def _fe_modes(
+    fe: FEModel, settings: IdentificationSettings
+) -> tuple[list[SloshingMode], FrequencyGrid]:
+    """The FE modes the identification sees, and its frequency grid: every mode up to PLOT_RANGE x
+    the grid's top and the first N sway-excited ones. The dense condensation holds them all at once;
+    a sparse basis (large free surface) is widened until it reaches them (``sloshing_modes.modes_up_to``)."""
+    from sloshtray.identification.fe.sloshing_modes import EXCITABLE_THRESHOLD, modes_up_to
+
+    n, top_hz, found = settings.n_pendulums, 0.0, -1
+    count = FIRST_MODES_PER_PENDULUM * n
+    while True:
+        modes = modes_up_to(fe, top_hz, count)
+        frequencies = np.array([mode.frequency_hz for mode in modes])
+        sway = frequencies[[mode.sway_participation > EXCITABLE_THRESHOLD for mode in modes]]
+        if sway.size >= n:
+            peaks = frequencies[[mode.excitable for mode in modes]]
+            if settings.frequencies_hz is not None:
+                grid = user_grid(settings.frequencies_hz, peaks)
+            else:
+                grid = automatic_grid(peaks, sway[n - 1], fmax_hz=settings.fmax_hz)
+            reach_hz = PLOT_RANGE * grid.fmax_hz
+            if max(top_hz, frequencies[-1]) >= reach_hz:
+                return modes, grid
+            top_hz = reach_hz  # the harmonic responses' reach too: one basis for both
+        elif len(modes) in (0, found):  # twice the modes asked for found no more: there are none
+            raise InputError(
+                f"Sway excites only {sway.size} of the {len(modes)} FE modes computed, fewer than "
+                f"the {n} pendulums asked for; ask for at most {sway.size}."
+            )
+        else:
+            count = 2 * len(modes)
+        found = len(modes)
 
 
 def _fe_data(

@@ -21,22 +21,17 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
-    from sloshtray.identification.fe.model import FEModel
+    from sloshtray.identification.fe.sloshing_modes import SloshingMode
 
 
-def modal_pendulums(fe: FEModel) -> tuple[np.ndarray, np.ndarray]:
-    """Masses m_n [kg] and hinge depths L_n [m] of all non-zero FE modes, ascending in frequency.
+def modal_pendulums(modes: list[SloshingMode]) -> tuple[np.ndarray, np.ndarray]:
+    """Masses m_n [kg] and hinge depths L_n [m] of FE modes (``sloshing_modes``: from the dense
+    condensation or, on a large free surface, the sparse modes), in their order.
 
     A mode that sway does not excite has m_n at round-off and a meaningless L_n (NaN or huge).
     """
-    condensation = fe.condensation
-    keep = ~condensation.zero_modes
-    loads = np.column_stack([fe.force_x, fe.torque_y(0.0)])
-    participation = condensation.modal_loads(loads)[keep]
-    force, torque = participation[:, 0], participation[:, 1]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        hinge_depths = -torque / force
-    return fe.density * force**2 / condensation.eigenvalues[keep], hinge_depths
+    masses = np.array([mode.effective_mass for mode in modes])
+    return masses, np.array([mode.hinge_depth for mode in modes])
 
 
 def modal_theta(

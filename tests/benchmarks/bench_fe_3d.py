@@ -25,7 +25,8 @@ from sloshtray.identification.fe.model import FEModel, build_fe_model
 from sloshtray.identification.fe.sloshing_modes import model_modes
 from sloshtray.identification.fe.volume import VolumeDiscretisation
 from sloshtray.identification.geometry.container import Container, load_container
-from sloshtray.identification.geometry.meshing import characteristic_length, volume_mesh
+from sloshtray.identification.geometry.mesh_size import characteristic_length
+from sloshtray.identification.geometry.meshing import volume_mesh
 from sloshtray.sizes import memory_limit
 
 CYLINDERS = [(0.040, 0.050), (0.025, 0.040), (0.050, 0.150)]  # (R, h) [m]
@@ -80,11 +81,17 @@ def _build(container: Container, mesh: str) -> FEModel:
 
 
 def measure(container: Container, mesh: str, reference: np.ndarray) -> tuple | None:
-    """run_case in a fresh process; None when that process ends without a result (an error, which
-    it prints, or a kill), so one failing case does not leave the benchmark waiting for ever."""
+    """run_case in a fresh process."""
+    return fresh_process(run_case, container, mesh, reference)
+
+
+def fresh_process(target, *args) -> tuple | None:
+    """``target(*args, queue)`` in a fresh process (its peak memory its own); None when that process
+    ends without a result (an error, which it prints, or a kill), so one failing case does not leave
+    the benchmark waiting for ever."""
     context = multiprocessing.get_context("spawn")
     queue = context.Queue()
-    process = context.Process(target=run_case, args=(container, mesh, reference, queue))
+    process = context.Process(target=target, args=(*args, queue))
     process.start()
     while True:
         try:

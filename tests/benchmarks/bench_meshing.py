@@ -12,7 +12,8 @@ import numpy as np
 from skfem import Basis, ElementTetP2, ElementTriP2, Functional
 
 from sloshtray.identification.geometry.container import load_container, preset_names
-from sloshtray.identification.geometry.meshing import default_mesh_size, meridian_mesh, volume_mesh
+from sloshtray.identification.geometry.mesh_size import default_mesh_size
+from sloshtray.identification.geometry.meshing import meridian_mesh, volume_mesh
 
 
 @Functional
