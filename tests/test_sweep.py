@@ -218,9 +218,11 @@ def test_sim_sweep_records_the_episode_metrics(model, tmp_path):
     )
     for column in SIM_COLUMNS[1:-2]:
         assert alone.record[column] == whole[column], column
-    # Without the checks no column reports: contacts, the reference's pose error, the embedding.
-    unchecked = ("arm_contact_seconds", "max_reference_error_mm", "embedding_rms_per_pendulum")
+    # Without the checks no column reports: the reference's pose error, the embedding. The arm's
+    # contacts are checked (a column): the capsules never meet on this move.
+    unchecked = ("max_reference_error_mm", "embedding_rms_per_pendulum")
     assert all(alone.record[c] is None and whole[c] is not None for c in unchecked)
+    assert float(row["sim_arm_contact_seconds"]) == alone.record["arm_contact_seconds"] == 0.0
     # The free swing itself: undamped, φ_0 cos ωτ + φ̇_0/ω sin ωτ from the last state.
     t, angles, rates = free_swing(model, alone.traces, 2.0 + 1.0)
     tau, omega = t - alone.traces.t[-1], model.natural_frequencies

@@ -52,7 +52,7 @@ class EpisodeTraces:
     joint_commands: np.ndarray  # (T, 6) [rad] IK reference in force at that step
     liquid_force: np.ndarray  # (T, 3) [N]
     liquid_torque: np.ndarray  # (T, 3) [N m]
-    arm_contacts: np.ndarray | None  # (T,) contacts of the arm's collision geoms (None: unchecked)
+    arm_contacts: np.ndarray  # (T,) contacts of the arm's collision geoms
 
     @property
     def pitch(self) -> np.ndarray:
@@ -234,11 +234,10 @@ def run_figures(
     """The tracking, joint and timing figures of any episode (fields of :class:`EpisodeMetrics`);
     ``reference_errors`` [m, rad]: the servo reference's largest tool pose error (run.reference_errors).
 
-    Without ``reference_errors`` or the traces' contacts (a sweep's episode) their figures are None.
+    Without ``reference_errors`` (a sweep's episode) their figures are None.
     """
     sim_seconds = float(traces.t[-1] - traces.t[0])
     position, orientation = (None, None) if reference_errors is None else reference_errors
-    contacts = traces.arm_contacts
     return {
         "max_tracking_error_mm": 1e3 * float(position_errors(traces).max()),
         "max_orientation_error_mrad": 1e3 * float(orientation_errors(traces).max()),
@@ -251,9 +250,9 @@ def run_figures(
         "real_time_factor": sim_seconds / wall_seconds if wall_seconds > 0 else float("inf"),
         "max_torque_ratio": torque_ratio,
         # Time the arm touched itself or the table (0: the collision capsules never met).
-        "arm_contact_seconds": None
-        if contacts is None
-        else float(np.count_nonzero(contacts)) * sim_seconds / max(1, traces.t.size - 1),
+        "arm_contact_seconds": float(np.count_nonzero(traces.arm_contacts))
+        * sim_seconds
+        / max(1, traces.t.size - 1),
         "physics_rate_hz": physics_rate,
         "physics_real_time_factor": sim_seconds / physics_seconds,
     }

@@ -79,15 +79,12 @@ def simulate(
     direction: np.ndarray,
     pose_rate: float,
     integrator: int | None = None,
-    *,
-    contacts: bool = True,
 ) -> tuple[EpisodeTraces, BodySamples | None, float]:
     """Step the physics through the joint trajectory and sample everything at every physics step.
 
     The servo references are known before the run (open loop: the IK samples interpolated to the
     physics times, with velocity feed-forward), so MuJoCo's ``rollout`` steps the whole episode in C,
-    with ``integrator`` (a ``mujoco.mjtIntegrator``; default: the scene's own); ``contacts`` False
-    skips the arm's contact check (``arm_contacts`` None).
+    with ``integrator`` (a ``mujoco.mjtIntegrator``; default: the scene's own).
     Row k of every trace is the state at t_k and what MuJoCo computes from it (sensors).
     """
     physics, part = scene.physics, scene.part
@@ -159,7 +156,7 @@ def simulate(
         joint_commands=q_ref,
         liquid_force=liquid_force,
         liquid_torque=liquid_torque,
-        arm_contacts=touching(m, scene.contact_pairs, qpos).sum(axis=1) if contacts else None,
+        arm_contacts=touching(m, scene.contact_pairs, qpos).sum(axis=1),
     )
     every = max(1, round(1.0 / (pose_rate * m.opt.timestep))) if pose_rate > 0 else 0
     bodies = _body_poses(m, t[::every], qpos[::every]) if every else None

@@ -84,8 +84,9 @@ class EpisodeOptions:
     ``simulated_hold`` [s] (a line plan's): MuJoCo stops that long after the move, once the arm has
     settled, and the rest of the residual window is the pendulums' free swing from MuJoCo's state
     there (:func:`~sloshtray.sim.episode.metrics.free_swing`); None simulates the plan's whole hold.
-    ``checks`` False leaves out what a sweep does not report: the arm's contact check, the servo
-    reference's pose error and the line's embedding in the linear model (those figures None).
+    ``checks`` False leaves out what a sweep does not report: the servo reference's pose error and
+    the line's embedding in the linear model (those figures None). The arm's contact check always
+    runs: a sweep row says how long the arm touched itself or the table.
     """
 
     physics_rate: float = PHYSICS_RATE
@@ -331,7 +332,6 @@ def run_episode(
         np.array([1.0, 0.0, 0.0]) if placement is None else placement.direction,
         options.pose_rate,
         integrator,
-        contacts=options.checks,
     )
     physics_seconds = time.perf_counter() - physics_start
 

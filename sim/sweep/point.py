@@ -9,7 +9,7 @@ method's design per tray (:func:`~sloshtray.control.maneuvers.design`: the tunin
 for the next points. With ``--sim`` a line's episode simulates the move and SIMULATED_HOLD after it;
 the rest of the residual window is the pendulums' free swing from MuJoCo's state then
 (``EpisodeOptions.simulated_hold``), and it leaves out the checks no column reports
-(``EpisodeOptions.checks``). A method without a tray moves the same whatever the tray: its episode
+(``EpisodeOptions.checks``); the arm's contacts with itself or the table are a column. A method without a tray moves the same whatever the tray: its episode
 runs once per duration and distance, the other tray masses and pivot heights take its cells. A point that fails (no tray length, a plan beyond
 the robot's limits) becomes a row with its reason in the ``error`` column; the sweep goes on.
 """
@@ -58,6 +58,7 @@ SIM_COLUMNS = (
     "max_orientation_error_mrad",
     "max_joint_speed_ratio",
     "max_torque_ratio",
+    "arm_contact_seconds",
     "feasible",
     "real_time_factor",
 )
