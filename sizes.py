@@ -10,6 +10,7 @@ someone who means it.
 from __future__ import annotations
 
 import contextlib
+import math
 from collections.abc import Iterator
 
 from sloshtray.errors import InputError
@@ -36,6 +37,11 @@ def check_memory(what: str, nbytes: float) -> None:
     if not nbytes <= _limit:  # NaN is refused too
         raise InputError(
             f"{what} would need about {nbytes / 1e9:.3g} GB, more than the limit of "
-            f"{_limit / 1e9:.3g} GB; ask for less, or raise the limit with --max-memory "
-            f"{max(nbytes / 1e9 * 1.2, 0.1):.2g} if you mean it."
+            f"{_limit / 1e9:.3g} GB; ask for less"
+            + (
+                f", or raise the limit with --max-memory {max(nbytes / 1e9 * 1.2, 0.1):.2g} if "
+                "you mean it."
+                if math.isfinite(nbytes)
+                else "."  # --max-memory takes finite numbers only
+            )
         )

@@ -174,8 +174,14 @@ def sample_times(duration: float, sample_rate: float, hold: float) -> tuple[np.n
     """The plan's time grid [s] and the index of the end of the move.
 
     The grid step is adjusted (by < 1/(2 duration sample_rate), relative) so that the end of the
-    move is a sample: the jerk jumps there, and the linear check is split at it.
+    move is a sample: the jerk jumps there, and the linear check is split at it. A grid beyond the
+    memory limit is refused first (every plan, the line's and a task's, is sampled here).
     """
+    samples = (duration + hold) * sample_rate
+    check_memory(
+        f"A plan of {duration:g} s and a {hold:g} s hold at {sample_rate:g} Hz ({samples:.3g} samples)",
+        samples * BYTES_PER_SAMPLE,
+    )
     step = duration / max(1, round(duration * sample_rate))
     end = round(duration / step)
     t = np.arange(end + round(hold / step) + 1) * step
@@ -316,11 +322,6 @@ def plan_maneuver(
     hold = RESIDUAL_PERIODS * first_mode_period(model) if hold is None else hold
     if not math.isfinite(hold) or hold < 0:
         raise InputError(f"The hold time must be zero or positive, not {hold!r} s.")
-    samples = (duration + hold) * sample_rate
-    check_memory(
-        f"A plan of {duration:g} s and a {hold:g} s hold at {sample_rate:g} Hz ({samples:.3g} samples)",
-        samples * BYTES_PER_SAMPLE,
-    )
     if plan_design is None:
         plan_design = design(model, method, tray_mass, pivot_height, control_modes)
     unit = _unit_direction(direction)

@@ -212,6 +212,13 @@ def test_task_lists_take_a_negative_first_value_and_refuse_what_numbers_refuse(
     task = tmp_path / "t.toml"
     task.write_text('start = [-0.1, 0.3, 0.25]\npath = "p.csv"\nscale = 1e308\nduration = 2\n')
     _refused(["plan", str(path), "--task", str(task)], capsys, "scale 1e+308", "±1000 m")
+    for fields, named in [
+        ("path = 5\nduration = 2\n", "'path' must be a file name, not 5"),  # read a file '5'
+        ("start = [true, 0.3, 0.25]\ngoal = [0, 0.3, 0.25]\nduration = 2\n", "'start'"),
+        ("start = [0, 0.3, 0.25]\ngoal = [0, 0.3, 0.25]\nyaw = [0, 0]\nduration = 2\n", "repeats"),
+    ]:  # true was the coordinate 1; a task that neither moves nor turns was planned, exit 0
+        task.write_text(fields)
+        _refused(["plan", str(path), "--task", str(task)], capsys, named)
     assert sorted(os.listdir(tmp_path)) == ["m.json", "p.csv", "t.toml"]
 
 

@@ -56,6 +56,17 @@ def test_an_episode_of_days_of_physics_is_refused_before_any_work(tmp_path, caps
 def test_a_tenth_of_a_millimetre_mesh_is_refused_before_meshing(capsys):
     _refused(["modes", "martini", "--mesh-size", "1e-5"], capsys, "mesh_size 1e-05 m", "GB")
     _refused(["identify", "martini", "--mesh-size", "1e-5"], capsys, "GB")
+    # A mesh coarser than the container was a warning of 'about inf %', and results, exit 0.
+    _refused(["modes", "cylinder", "--mesh-size", "1e308"], capsys, "1e+308 m", "(0.08 m)")
+
+
+def test_a_task_of_1e308_seconds_is_refused_by_its_size_without_an_impossible_hint(
+    model_file, tmp_path, capsys
+):
+    task = tmp_path / "t.toml"  # a task's plan skipped the line's size check: an OverflowError
+    task.write_text("start = [-0.1, 0.3, 0.25]\ngoal = [0.1, 0.3, 0.25]\nduration = 1e308\n")
+    _refused(["plan", str(model_file), "--task", str(task)], capsys, "inf GB", "ask for less.")
+    assert "--max-memory" not in capsys.readouterr().err  # it suggested '--max-memory inf'
 
 
 def test_a_3d_mesh_beyond_the_machine_is_refused_and_2_mm_meshes_are_not(

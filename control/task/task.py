@@ -75,8 +75,11 @@ class Task:
 
 
 def _point(name: str, value: Any) -> np.ndarray:
+    numbers = isinstance(value, list | tuple | np.ndarray) and not any(
+        isinstance(v, bool) for v in value
+    )  # TOML's true is no coordinate
     try:
-        point = np.asarray(value, dtype=float)
+        point = np.asarray(value, dtype=float) if numbers else np.zeros(0)
     except (TypeError, ValueError):
         point = np.zeros(0)
     if point.shape != (3,) or not np.all(np.abs(point) <= MAX_COORDINATE):
@@ -182,7 +185,9 @@ def task_from_mapping(
     if "path" in fields:
         if "via" in fields:
             raise InputError("The task gives both 'path' and 'via'; a path already fixes the way.")
-        samples = read_path_csv((folder or Path.cwd()) / str(fields["path"]))
+        if not isinstance(fields["path"], str | Path):
+            raise InputError(f"The task field 'path' must be a file name, not {fields['path']!r}.")
+        samples = read_path_csv((folder or Path.cwd()) / fields["path"])
         scale = _positive("scale", fields.get("scale", 1.0), "")
         samples = samples[0] + scale * (samples - samples[0])
         if "start" in fields:
@@ -214,8 +219,8 @@ def task_from_mapping(
     via = np.array([_point(f"via[{k}]", v) for k, v in enumerate(via_list)]).reshape(-1, 3)
     points = np.vstack([start, via, goal])
     names = ["start"] + [f"via-point {k + 1}" for k in range(via.shape[0])] + ["goal"]
-    if via.shape[0] or np.linalg.norm(goal - start) >= 1e-3 or yaw is None:
-        check_polyline(points, names)
+    if via.shape[0] or np.linalg.norm(goal - start) >= 1e-3 or yaw is None or yaw[0] == yaw[1]:
+        check_polyline(points, names)  # a task that neither moves nor turns is refused here
     return Task(
         name, start, goal, yaw, via, through_points(points), duration, fastest, tolerance, ramp
     )

@@ -1,8 +1,8 @@
 """Element sizes of the liquid meshes: the defaults, the grading with depth, the checked size.
 
 ``default_mesh_size`` gives the size a container is meshed at unless told; ``checked_mesh_size``
-refuses a size that is not a positive length and warns about a coarse one (its expected error); the
-3-D size grows with depth (``grading_slope``, up to ``largest_growth``). What a size costs in memory
+refuses a size that is not a positive length or above twice the container's size, and warns about a
+coarse one (its expected error); the 3-D size grows with depth (``grading_slope``, up to ``largest_growth``). What a size costs in memory
 is the FE's estimate (``identification.fe.memory_estimate``).
 """
 
@@ -29,6 +29,8 @@ MAX_GROWTH = 4.0
 
 COARSE_FRACTION = 0.5
 """A mesh size above this fraction of the container's size is warned about as inaccurate."""
+MAX_COARSE_FRACTION = 2.0
+"""A mesh size above this multiple of the container's size is refused (expected error 2.4 %)."""
 COARSE_ERROR = 0.6
 """[%] error of the first frequency with mesh_size = the size (cylinder R 40 mm, h 50 mm, whose
 size is 80 mm: 3.368 Hz against 3.3483 Hz analytic; 0.15 % at half that size, so ~ mesh_size²)."""
@@ -60,6 +62,11 @@ def checked_mesh_size(
     if not (isinstance(size, int | float) and math.isfinite(size) and size > 0):
         raise InputError(f"mesh_size must be a positive length in m, not {mesh_size!r}")
     length = characteristic_length(container)
+    if size > MAX_COARSE_FRACTION * length:  # a mesh of a few elements models nothing
+        raise InputError(
+            f"mesh_size {size:g} m is more than {MAX_COARSE_FRACTION:g} times the size of the "
+            f"container {container.name!r} ({length:g} m); give a smaller one."
+        )
     if size > COARSE_FRACTION * length:
         expected = COARSE_ERROR * (size / length) ** 2
         warnings.warn(
