@@ -232,3 +232,14 @@ def test_a_two_sample_move_and_a_huge_frequency_error_are_one_sentence(record, t
     _refused(["evaluate", str(csv), str(path)], capsys, "'", "ends at row 2", "three samples")
     robustness = ["robustness", str(path), "--method", "tray", "--damping", "0"]
     _refused([*robustness, "--frequency-error", "1e308"], capsys, "frequency error", "1e+308")
+
+
+def test_a_trajectory_or_start_beyond_a_kilometre_is_named(tmp_path, capsys):
+    csv = tmp_path / "far_trajectory.csv"  # the replay format episode --trajectory drives
+    rows = [f"{0.002 * k},{1e306 * (k > 1)},0,0,0,0,0,1" for k in range(4)]
+    csv.write_text("t_s,x_m,y_m,z_m,qx,qy,qz,qw\n" + "\n".join(rows) + "\n")
+    episode = ["episode", "cylinder49", "--json", str(tmp_path / "e.json")]
+    # Both were overflow warnings and a solver's sentence, or a mink traceback.
+    _refused([*episode, "--trajectory", str(csv)], capsys, "far_trajectory.csv, line 4", "±1000 m")
+    _refused([*episode, "--start=1e308,0.3,0.25"], capsys, "start", "1e+308", "±1000 m")
+    assert sorted(os.listdir(tmp_path)) == ["far_trajectory.csv"]

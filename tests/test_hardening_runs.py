@@ -67,6 +67,15 @@ def test_an_unreachable_dask_scheduler_is_one_sentence_and_no_file(
     assert os.listdir(tmp_path) == []
 
 
+def test_a_sim_sweep_of_a_model_without_its_container_is_refused_before_any_point(
+    model_file, tmp_path, capsys
+):
+    out = tmp_path / "s.csv"  # every point failed on it: one row each, exit 1
+    assert _sweep(model_file, out, "--duration", "1.6", "--sim") == 2
+    assert "has no field 'container.source', which --sim" in capsys.readouterr().err
+    assert not out.exists()
+
+
 def test_failed_points_keep_their_rows_and_set_the_exit_status(model_file, tmp_path, capsys):
     out = tmp_path / "s.csv"
     assert _sweep(model_file, out, "--duration", "1.6,0.001") == 1

@@ -68,7 +68,7 @@ def _task_sweep(args: argparse.Namespace) -> tuple[str, list[float]]:
 def run(args: argparse.Namespace) -> int:
     """Run the sweep, write rows as they finish, then the optional plot."""
     from sloshtray.identification.model_json import model_to_dict
-    from sloshtray.identification.model_source import load_model
+    from sloshtray.identification.model_source import container_spec, load_model
     from sloshtray.sim.sweep.grid import parse_method_list, parse_number_list, sweep_points
     from sloshtray.sim.sweep.point import SweepOptions, open_sweep_store
     from sloshtray.sim.sweep.result import SweepResult
@@ -95,6 +95,8 @@ def run(args: argparse.Namespace) -> int:
         parse_method_list(args.method, methods),
     )
     model = load_model(args.model, n_pendulums=args.pendulums)
+    if args.sim or args.fe:  # every point would fail on it: refused before any point runs
+        container_spec(args.model, model.container, "--sim and --fe need")
     robot = robot_from_arguments(args)  # checked before any work
     options = SweepOptions(
         sim=args.sim,
