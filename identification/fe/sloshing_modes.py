@@ -21,7 +21,6 @@ from tqdm import tqdm
 
 from sloshtray.errors import InputError
 from sloshtray.identification.fe.condensation import SurfaceCondensation
-from sloshtray.identification.fe.memory_estimate import MESH_KIND as MESH_KIND
 from sloshtray.identification.fe.memory_estimate import check_fe_memory, check_mode_count
 from sloshtray.identification.fe.model import (
     FEModel,

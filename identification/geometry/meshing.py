@@ -28,13 +28,10 @@ from sloshtray.identification.geometry.gmsh_session import gmsh_model
 from sloshtray.identification.geometry.mesh_size import (
     GRADING,
     checked_mesh_size,
-    default_mesh_size,
     grading_slope,
     largest_growth,
 )
 from sloshtray.identification.geometry.surface_cut import half_body
-
-__all__ = ["default_mesh_size", "meridian_mesh", "volume_mesh"]
 
 
 def meridian_mesh(container: Container, mesh_size: float | None = None) -> MeshTri2:

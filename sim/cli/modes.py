@@ -67,10 +67,11 @@ def format_table(modes: list[SloshingMode]) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """Compute, print, write."""
+    from sloshtray.identification.fe.memory_estimate import MESH_KIND
     from sloshtray.identification.fe.model_kind import default_model_kind
-    from sloshtray.identification.fe.sloshing_modes import MESH_KIND, compute_modes
+    from sloshtray.identification.fe.sloshing_modes import compute_modes
     from sloshtray.identification.geometry.container import load_container
-    from sloshtray.identification.geometry.meshing import default_mesh_size
+    from sloshtray.identification.geometry.mesh_size import default_mesh_size
 
     check_outputs({"--json": args.json}, {"CONTAINER": args.container})
     container = load_container(args.container)

@@ -19,7 +19,8 @@ from sloshtray.identification.fe.harmonic_response import harmonic_response
 from sloshtray.identification.fe.model import build_fe_model
 from sloshtray.identification.fe.sloshing_modes import compute_modes
 from sloshtray.identification.geometry.container import load_container
-from sloshtray.identification.geometry.meshing import default_mesh_size, meridian_mesh, volume_mesh
+from sloshtray.identification.geometry.mesh_size import default_mesh_size
+from sloshtray.identification.geometry.meshing import meridian_mesh, volume_mesh
 
 OMEGA = 2 * np.pi * np.linspace(0.0, 7.5, 150)  # Sect. 5.2: 150 points, 0-7.5 Hz
 
