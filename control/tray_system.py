@@ -137,3 +137,40 @@ def tray_system(
         tray_length=float(tray_length),
         control_modes=int(control_modes),
     )
+
+
+@dataclass(frozen=True)
+class SymmetricPencil:
+    """K φ = ω² M φ of symmetric M (positive definite) and K (..., n, n), solved symmetrically: a
+    diagonal scaling d = diag(M)^(-1/2) first (the pendulum entries m_i l_i² span many decades),
+    then M_s = L Lᵀ and C = L⁻¹ K_s L⁻ᵀ = Y diag(ω²) Yᵀ, so φ = d L⁻ᵀ y and M φ = L y / d."""
+
+    scale: np.ndarray  # d (..., n)
+    lower: np.ndarray  # L (..., n, n)
+    squared: np.ndarray  # ω² (..., n) [1/s²], ascending
+    vectors: np.ndarray  # Y (..., n, n), orthonormal columns
+
+    @classmethod
+    def solve(cls, mass: np.ndarray, stiffness: np.ndarray) -> SymmetricPencil:
+        """The pencil of ``mass`` and ``stiffness`` (..., n, n)."""
+        d = 1.0 / np.sqrt(np.diagonal(mass, axis1=-2, axis2=-1))
+        lower = np.linalg.cholesky(d[..., :, None] * mass * d[..., None, :])
+        half = np.linalg.solve(lower, d[..., :, None] * stiffness * d[..., None, :])
+        squared, y = np.linalg.eigh(np.linalg.solve(lower, np.swapaxes(half, -1, -2)))
+        return cls(d, lower, squared, y)
+
+    @property
+    def shapes(self) -> np.ndarray:
+        """The modes φ (..., n, m) as columns, M-orthonormal (φᵀ M φ = I)."""
+        solved = np.linalg.solve(np.swapaxes(self.lower, -1, -2), self.vectors)
+        return self.scale[..., :, None] * solved
+
+    @property
+    def momenta(self) -> np.ndarray:
+        """M φ (..., n, m) of each mode (columns): the rows of φ⁻¹ = φᵀ M."""
+        return (self.lower @ self.vectors) / self.scale[..., :, None]
+
+    def forcing(self, coupling: np.ndarray) -> np.ndarray:
+        """−φᵀ c (..., m) of each mode for a coupling vector c (..., n) (e.g. M_θx)."""
+        scaled = np.linalg.solve(self.lower, (self.scale * coupling)[..., None])[..., 0]
+        return -np.einsum("...im,...i->...m", self.vectors, scaled)

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sloshtray.control.tray_system import (
+    SymmetricPencil,
     TraySystem,
     check_control_modes,
     check_tray,
@@ -67,16 +68,9 @@ def _phase_fixed_modes(A: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarra
 def _signed(M: np.ndarray, K: np.ndarray) -> np.ndarray:
     """The real, signed w_sᵀ b (...) of the φ_1-dominated mode (23) (w_s unit, φ̇_1 component > 0),
     from the tray-loaded mass and stiffness (..., n, n) by their symmetric pencil (module docstring)."""
-    mass, stiffness, coupling = M[..., 1:, 1:], K[..., 1:, 1:], M[..., 1:, 0]
-    # Symmetric diagonal scaling first (the pendulum entries m_i l_i² span many decades), then
-    # M_s = L Lᵀ: C = L⁻¹ K_s L⁻ᵀ has eigenvalues ω² and eigenvectors y, φ_s = L⁻ᵀ y, M_s φ_s = L y.
-    d = 1.0 / np.sqrt(np.diagonal(mass, axis1=-2, axis2=-1))
-    lower = np.linalg.cholesky(d[..., :, None] * mass * d[..., None, :])
-    half = np.linalg.solve(lower, d[..., :, None] * stiffness * d[..., None, :])
-    squared, y = np.linalg.eigh(np.linalg.solve(lower, np.swapaxes(half, -1, -2)))
-    v = (lower @ y) / d[..., :, None]  # v = M_θθ φ of each mode (columns), φ = d φ_s
-    scaled_coupling = np.linalg.solve(lower, (d * coupling)[..., None])[..., 0]
-    forcing = -np.einsum("...im,...i->...m", y, scaled_coupling)  # −φᵀ M_θx of each mode
+    pencil = SymmetricPencil.solve(M[..., 1:, 1:], K[..., 1:, 1:])
+    squared, v = pencil.squared, pencil.momenta  # v = M_θθ φ of each mode (columns)
+    forcing = pencil.forcing(M[..., 1:, 0])  # −φᵀ M_θx of each mode
     norms = np.sqrt(1.0 + np.abs(squared)) * np.linalg.norm(v, axis=-2)  # ‖w‖ of each mode
     component = v[..., 1, :] / norms  # the unit w's φ̇_1 entry (θ̇ = [φ̇, φ̇_1, ...])
     target = np.argmax(np.abs(component), axis=-1)[..., None]

@@ -44,6 +44,7 @@ from sloshtray.control.large_pitch import hermite_integral
 from sloshtray.control.maneuvers import Design, Motion, flat_motion
 from sloshtray.control.rest_to_rest import bump_derivative
 from sloshtray.control.task.vertical_check import varying_stiffness_response
+from sloshtray.control.tray_system import SymmetricPencil
 
 
 def specific_force(
@@ -70,17 +71,20 @@ class TrayModes:
 
 
 def tray_modes(plan_design: Design) -> TrayModes:
-    """The modes of M_θθ⁻¹ K_θθ that the input reaches (all but the tray's uncontrollable one)."""
-    assert plan_design.system is not None and plan_design.flat is not None
-    A, b = plan_design.system.A, plan_design.system.b
-    n = A.shape[0] // 2
-    eigenvalues, vectors = np.linalg.eig(-A[n + 1 :, 1:n])  # real: M and K symmetric definite
-    projection = np.linalg.inv(vectors).real
-    inputs = projection @ b[n + 1 :]
+    """The modes of M_θθ⁻¹ K_θθ that the input reaches (all but the tray's uncontrollable one), by
+    the symmetric pencil K_θθ φ = λ M_θθ φ as the tray tuning solves it; each V_j of unit length."""
+    system = plan_design.system
+    assert system is not None and plan_design.flat is not None
+    M, K = system.mass, system.stiffness
+    pencil = SymmetricPencil.solve(M[1:, 1:], K[1:, 1:])
+    lengths = np.linalg.norm(pencil.shapes, axis=0)
+    vectors = pencil.shapes / lengths  # V (N' + 1, N' + 1): V⁻¹ = diag(lengths) φᵀ M_θθ
+    projection = lengths[:, None] * pencil.momenta.T
+    inputs = lengths * pencil.forcing(M[1:, 0])  # β = −V⁻¹ M_θθ⁻¹ M_θx
     reach = np.abs(inputs) / np.linalg.norm(projection, axis=1)
-    uncontrollable = (A.shape[0] - plan_design.flat.order) // 2
+    uncontrollable = (system.A.shape[0] - plan_design.flat.order) // 2
     keep = np.sort(np.argsort(reach)[uncontrollable:])
-    return TrayModes(eigenvalues.real[keep], projection[keep], inputs[keep], vectors.real[0, keep])
+    return TrayModes(pencil.squared[keep], projection[keep], inputs[keep], vectors[0, keep])
 
 
 def correction_basis(t: np.ndarray, duration: float, frequencies: np.ndarray) -> np.ndarray:
