@@ -381,18 +381,35 @@ def fastest_duration(
 
 
 def shortest_duration(ok: Callable[[float], bool], tolerance: float, what: str) -> float:
-    """The shortest duration [s] with ``ok(duration)`` (within ``tolerance``), by doubling then
-    bisection; ``what`` names the move in the refusal."""
-    high = 1.0
+    """The shortest duration [s] with ``ok(duration)`` (within ``tolerance``), by doubling from 1 s
+    (halving when 1 s is ok already) then bisection; ``what`` names the move in the refusal."""
+    low, high = first_ok_duration(ok, 1.0, 1.0, what)
+    if low is None:
+        low = high / 2
+        while ok(low):
+            high, low = low, low / 2
+            if low < tolerance:
+                return high
+    return bisect_duration(ok, low, high, tolerance)
+
+
+def first_ok_duration(
+    ok: Callable[[float], bool], start: float, step: float, what: str
+) -> tuple[float | None, float]:
+    """The first ``ok`` duration [s] of start, start + step, start + 3 step, ... (the steps doubling)
+    and the one before it (None when ``start`` is ok); refused beyond 1000 s."""
+    low, high = None, start
     while not ok(high):
-        high *= 2
+        low, high, step = high, high + step, 2 * step
         if high > 1e3:
             raise InputError(f"No duration up to 1000 s meets the limits for {what}.")
-    low = high / 2
-    while ok(low):
-        high, low = low, low / 2
-        if low < tolerance:
-            return high
+    return low, high
+
+
+def bisect_duration(
+    ok: Callable[[float], bool], low: float, high: float, tolerance: float
+) -> float:
+    """The shortest ``ok`` duration [s] between ``low`` (not ok) and ``high`` (ok), to ``tolerance``."""
     while high - low > tolerance:
         middle = 0.5 * (low + high)
         low, high = (low, middle) if ok(middle) else (middle, high)
