@@ -13,7 +13,6 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from dataclasses import asdict, replace
 from typing import TYPE_CHECKING
 
 from sloshtray import defaults
@@ -145,9 +144,8 @@ def prepare_task(
     in 3-D (--task, --goal, --path) no line (its poses are in ``robot``'s base frame) and its plan,
     after the check that ``robot`` reaches the whole path."""
     from sloshtray.control.slosh_measures import first_mode_period
-    from sloshtray.control.task.spatial_plan import plan_task
     from sloshtray.identification.model_source import container_of, load_model, require_axisymmetric
-    from sloshtray.sim.cli.task_plan import fastest_task_duration
+    from sloshtray.sim.cli.task_plan import plan_requested_task
     from sloshtray.sim.robot.task_reach import check_task_reach
     from sloshtray.sim.robot.workspace import TaskPlacement
 
@@ -172,29 +170,16 @@ def prepare_task(
         if args.direction is not None:
             raise InputError("--direction is for the straight line; a task gives its own path.")
         check_task_reach(task, robot)
-        bound = None
-        if task.fastest:
-            options = {
-                "tray_mass": args.tray_mass,
-                "pivot_height": args.pivot_height,
-                "control_modes": args.control_modes,
-            }
-            duration, bound = fastest_task_duration(
-                args, model, task, options, robot, control_rate=args.sample_rate
-            )
-            task = replace(task, duration=duration, fastest=False)
-        plan = plan_task(
-            model,
-            task,
-            method=args.method,
-            tray_mass=args.tray_mass,
-            pivot_height=args.pivot_height,
-            control_modes=args.control_modes,
-            sample_rate=args.sample_rate,
-            hold=args.hold,
+        options = {
+            "tray_mass": args.tray_mass,
+            "pivot_height": args.pivot_height,
+            "control_modes": args.control_modes,
+        }
+        plan, bound = plan_requested_task(
+            args, model, task, options, robot, hold=args.hold, control_rate=args.sample_rate
         )
         if bound is not None:
-            plan.summary["fastest_bound"] = asdict(bound)
+            duration = plan.summary["duration"]
             print(f"fastest {args.method} task: {duration:.4g} s, bounded by {bound.describe()}")
         return model, container, None, plan
     placement = TaskPlacement.from_options(args.start, args.direction, args.distance, robot=robot)

@@ -93,6 +93,37 @@ def fastest_task_duration(
     )
 
 
+def plan_requested_task(
+    args: argparse.Namespace,
+    model: PendulumModel,
+    task: Task,
+    options: dict,
+    robot: RobotDescription | None,
+    *,
+    hold: float | None = None,
+    control_rate: float = SAMPLE_RATE,
+) -> tuple[SpatialPlan, LimitUse | None]:
+    """The plan of ``task`` by --method at --sample-rate, held ``hold`` s (None: the residual
+    window), in the task's duration or, for ``fastest = true``, in the shortest within the limits
+    (:func:`fastest_task_duration`, judged at ``control_rate`` [Hz]); and the limit that bounds
+    it (None when not fastest), also in the summary's ``fastest_bound``."""
+    duration, bound = task.duration, None
+    if task.fastest:
+        duration, bound = fastest_task_duration(args, model, task, options, robot, control_rate)
+    plan = plan_task(
+        model,
+        task,
+        method=args.method,
+        duration=duration,
+        sample_rate=args.sample_rate,
+        hold=hold,
+        **options,
+    )
+    if bound is not None:
+        plan.summary["fastest_bound"] = asdict(bound)
+    return plan, bound
+
+
 def run_task_plan(args: argparse.Namespace, model: PendulumModel, task: Task, options: dict) -> int:
     """Plan the task (fastest if asked), print, write the requested files."""
     robot = None
@@ -102,15 +133,9 @@ def run_task_plan(args: argparse.Namespace, model: PendulumModel, task: Task, op
 
         robot = robot_from_arguments(args)
         check_task_reach(task, robot)
-    duration, bound = task.duration, None
-    if task.fastest:
-        duration, bound = fastest_task_duration(args, model, task, options, robot)
-    plan = plan_task(
-        model, task, method=args.method, duration=duration, sample_rate=args.sample_rate, **options
-    )
+    plan, bound = plan_requested_task(args, model, task, options, robot)
     _print(plan)
     if bound is not None:
-        plan.summary["fastest_bound"] = asdict(bound)
         print(f"fastest {args.method} bounded by {bound.describe()}")
     if args.out:
         plan.trajectory.write_csv(args.out)
