@@ -78,15 +78,10 @@ def _task_options(args: argparse.Namespace) -> dict[str, Any]:
 
 def _robot_check(args: argparse.Namespace, model: PendulumModel) -> PlanCheck:
     """The robot's joint speed and torque limits with this glass (MuJoCo is loaded only here)."""
-    from sloshtray.identification.model_source import container_of, require_axisymmetric
     from sloshtray.sim.robot.feasibility import RobotFeasibility
     from sloshtray.sim.robot.robot_options import robot_from_arguments
 
-    robot = robot_from_arguments(args)
-    needed_for = "--fastest needs for the robot's limits (or pass --no-robot-limits)"
-    container = container_of(model, args.model, needed_for)
-    require_axisymmetric(container, "The robot limits (else pass --no-robot-limits) need")
-    return RobotFeasibility(model, container.rim_profile(), robot=robot)
+    return RobotFeasibility.for_model(args.model, model, robot_from_arguments(args))
 
 
 def _format(values: Sequence[float] | None) -> str:

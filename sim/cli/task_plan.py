@@ -77,9 +77,9 @@ def fastest_task_duration(
     it."""
     check = None
     if robot is not None:
-        from sloshtray.sim.robot.task_reach import TaskFeasibility
+        from sloshtray.sim.robot.feasibility import RobotFeasibility
 
-        check = TaskFeasibility.for_model(args.model, model, robot, control_rate)
+        check = RobotFeasibility.for_model(args.model, model, robot, control_rate)
     return fastest_task(
         model,
         task,

@@ -29,6 +29,7 @@ from sloshtray.control.planner import Plan
 from sloshtray.control.task.spatial_plan import SpatialPlan
 from sloshtray.defaults import SAMPLE_RATE
 from sloshtray.errors import InputError
+from sloshtray.identification.model_source import container_of, require_axisymmetric
 from sloshtray.identification.pendulum_model import PendulumModel
 from sloshtray.sim.episode.feedforward import inverse_dynamics
 from sloshtray.sim.episode.glass_part import GlassOptions
@@ -52,7 +53,8 @@ class RobotLoad:
 
 
 class RobotFeasibility:
-    """``feasible(plan) -> bool`` for the robot carrying ``model``'s glass on a task line."""
+    """``feasible(plan) -> bool`` for the robot carrying ``model``'s glass on a task line (a plan of
+    the straight line), or along a task's own world poses (``placement`` None, a task's plan)."""
 
     def __init__(
         self,
@@ -69,6 +71,23 @@ class RobotFeasibility:
         self.placement = placement
         self.sample_rate = control_rate  # [Hz] plans are judged sampled at this rate
         self.reason: str | None = None  # the sentence of the last refusal
+
+    @classmethod
+    def for_model(
+        cls,
+        spec: str,
+        model: PendulumModel,
+        robot: RobotDescription | None = None,
+        control_rate: float = CONTROL_RATE,
+    ) -> RobotFeasibility:
+        """The check with the glass ``model`` was identified from (MODEL ``spec``: a container, or
+        a model JSON naming one; axisymmetric only) on ``robot`` (default: the UR3e), plans judged
+        sampled at ``control_rate`` [Hz]."""
+        container = container_of(
+            model, spec, "--fastest needs for the robot's limits (or pass --no-robot-limits)"
+        )
+        require_axisymmetric(container, "The robot limits (else pass --no-robot-limits) need")
+        return cls(model, container.rim_profile(), control_rate=control_rate, robot=robot)
 
     def load(self, plan: Plan | SpatialPlan) -> RobotLoad:
         """IK and inverse dynamics of the plan; InputError naming joint and time beyond a limit."""

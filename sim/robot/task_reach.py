@@ -3,9 +3,10 @@
 
 :func:`check_task_reach` solves the IK at rest (container upright, at the task's yaw) at points along
 the path, from ``home``'s arm configuration turned towards the start, and refuses the first point out
-of reach in one sentence. :class:`TaskFeasibility` judges a planned task as the episode runs it (mink IK along the
-3-D poses at the joint speed limits, joint torques by inverse dynamics): the straight line's
-:class:`~sloshtray.sim.robot.feasibility.RobotFeasibility`, which takes a task's world poses as they are.
+of reach in one sentence. A planned task is judged as the episode runs it (mink IK along the 3-D poses
+at the joint speed limits, joint torques by inverse dynamics) by the straight line's
+:class:`~sloshtray.sim.robot.feasibility.RobotFeasibility` (``for_model``), which takes a task's world
+poses as they are.
 """
 
 from __future__ import annotations
@@ -15,11 +16,7 @@ import numpy as np
 
 from sloshtray.control.task.task import Task
 from sloshtray.errors import InputError
-from sloshtray.identification.geometry.container import load_container
-from sloshtray.identification.model_source import container_spec
-from sloshtray.identification.pendulum_model import PendulumModel
 from sloshtray.sim.robot.description import RobotDescription, load_robot
-from sloshtray.sim.robot.feasibility import CONTROL_RATE, RobotFeasibility
 from sloshtray.sim.robot.ik_model import build_ik_model, robot_label
 from sloshtray.sim.robot.ik_start import solve_start_configuration
 from sloshtray.sim.robot.seeds import task_seed
@@ -65,26 +62,3 @@ def check_task_reach(
         if index == 0:
             q_start = q
     return q_start
-
-
-class TaskFeasibility(RobotFeasibility):
-    """RobotFeasibility for tasks (whose poses are in the world already: no task line)."""
-
-    @classmethod
-    def for_model(
-        cls,
-        spec: str,
-        model: PendulumModel,
-        robot: RobotDescription | None = None,
-        control_rate: float = CONTROL_RATE,
-    ) -> TaskFeasibility:
-        """The feasibility check of the glass ``model`` was identified from (axisymmetric only) on
-        ``robot`` (default: the UR3e), plans judged sampled at ``control_rate`` [Hz]."""
-        needed_for = "the robot's limits need (or pass --no-robot-limits)"
-        container = load_container(container_spec(spec, model.container, needed_for))
-        if container.kind != "axisymmetric":
-            raise InputError(
-                f"The robot limits need an axisymmetric glass; container {container.name!r} is a "
-                f"{container.kind}: pass --no-robot-limits."
-            )
-        return cls(model, container.rim_profile(), control_rate=control_rate, robot=robot)
