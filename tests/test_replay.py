@@ -277,3 +277,20 @@ def test_quasi_static_motions_give_the_level_surface(closed_form):
         prediction = replay(closed_form, motion, 0.0, [0.05, 0.05, 0.05], hold=0.0)
         mid = np.argmin(np.abs(prediction.t - 4.0))  # the bump's top: quasi-static
         assert prediction.height[mid] == pytest.approx(expected, abs=0.03 * R * 0.1), name
+
+
+def test_damping_ratios_given_as_numbers_or_as_text_are_the_same_and_checked_alike():
+    """--damping as text and the API's numbers reach the replay as the same ζ_i, to the bit (a
+    ratio with 17 digits included); either is refused in one sentence when a count or a range is
+    wrong."""
+    from sloshtray.sim.replay.run import damping_ratios, make_setup
+
+    analytic = cylinder_model(R, H, 3)
+    ratios = (0.1 / 3, 2e-3, 0.0)
+    text = ",".join(repr(z) for z in ratios)
+    for given in (ratios, text, np.array(ratios)):
+        setup = make_setup(analytic, "analytic", damping=given)
+        assert damping_ratios(setup, None).tolist() == list(ratios)
+    for bad in ((0.01, 0.02), (0.01, 0.02, 1.0), (0.01, float("nan"), 0.0), "0.01,0.02", "1_0,0,0"):
+        with pytest.raises(InputError, match="must hold 3 ratios in"):
+            make_setup(analytic, "analytic", damping=bad)

@@ -83,11 +83,17 @@ def damping_ratios(setup: Setup, fitted: float | None) -> np.ndarray:
         if fitted is not None:
             zeta[0] = fitted
         return zeta
-    text = setup.damping if isinstance(setup.damping, str) else ",".join(map(str, setup.damping))
-    try:
-        values = np.array([float(v) for v in text.split(",")])
-    except ValueError:
-        raise InputError(f"--damping '{text}' is not stokes, fitted, none or numbers.") from None
+    if isinstance(setup.damping, str):
+        text = setup.damping
+        try:
+            values = np.array([float(v) for v in text.split(",")])
+        except ValueError:
+            raise InputError(
+                f"--damping '{text}' is not stokes, fitted, none or numbers."
+            ) from None
+    else:  # the ratios as numbers (the Python API)
+        values = np.array(setup.damping)
+        text = ",".join(f"{v:g}" for v in values)  # for the refusal only
     if values.size != n or not np.all((values >= 0) & (values < 1)) or "_" in text:
         raise InputError(f"--damping '{text}' must hold {n} ratios in [0, 1), one per pendulum.")
     return values
