@@ -12,6 +12,7 @@ removes the temporary file.
 from __future__ import annotations
 
 import contextlib
+import itertools
 import json
 import math
 import os
@@ -270,6 +271,16 @@ def read_csv_header(lines: list[str]) -> dict[str, Any]:
             except json.JSONDecodeError:
                 header[key] = value
     return header
+
+
+def read_csv_text(text: str) -> tuple[dict[str, Any], str, int]:
+    """A CSV's text split after its head: the '# key: value' lines (:func:`csv_header`) as a dict
+    ({} without them), the table that follows (the rest of the text exactly, its line ends kept)
+    and the number of head lines. Line ends of any kind (\\n, \\r\\n) are taken whole."""
+    lines = text.splitlines(keepends=True)
+    head = list(itertools.takewhile(lambda line: line.startswith("#"), lines))
+    header = read_csv_header([line.rstrip("\r\n") for line in head])
+    return header, "".join(lines[len(head) :]), len(head)
 
 
 def write_json(

@@ -20,7 +20,7 @@ import numpy as np
 
 from sloshtray.control.large_pitch import compensated_origin, lateral_specific_force, lift
 from sloshtray.errors import InputError
-from sloshtray.files import atomic_output, csv_header
+from sloshtray.files import atomic_output, csv_header, read_csv_text
 from sloshtray.identification.pendulum_model import DEFAULT_GRAVITY
 from sloshtray.rotations import rotations_about
 
@@ -123,8 +123,8 @@ def _csv_table(path: str | os.PathLike[str]) -> tuple[list[str], np.ndarray]:
     """Header names and the (rows, columns) table of a trajectory CSV; refuses a malformed cell."""
     try:
         with open(path, encoding="utf-8") as handle:
-            lines = [line for line in handle.read().splitlines() if line.strip()]
-        lines = [line for line in lines if not line.startswith("#")]  # the csv_header
+            _, table, _ = read_csv_text(handle.read())  # the csv_header's lines left out
+        lines = [line for line in table.splitlines() if line.strip()]
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError(f"The trajectory file {str(path)!r} cannot be read ({exc}).") from None
     if len(lines) < 3:

@@ -31,7 +31,7 @@ import numpy as np
 
 from sloshtray import __version__
 from sloshtray.errors import InputError
-from sloshtray.files import atomic_output, csv_header, read_csv_header, write_json
+from sloshtray.files import atomic_output, csv_header, read_csv_text, write_json
 from sloshtray.sim.robot.description import RobotDescription
 
 SCHEMA = "sloshtray.joint_trajectory/1"
@@ -262,10 +262,8 @@ def read_export(path: str | os.PathLike[str]) -> JointExport:
         qdd = np.array([p["accelerations"] for p in points])
         header = document
     else:
-        lines = text.splitlines()
-        body = [line for line in lines if not line.startswith("#")]
-        header = read_csv_header(lines)
-        rows = np.array([[float(v) for v in row] for row in csv.reader(body[1:])])
+        header, table, _ = read_csv_text(text)
+        rows = np.array([[float(v) for v in row] for row in csv.reader(table.splitlines()[1:])])
         n = len(header["joints"])
         t, q, qd, qdd = (
             rows[:, 0],

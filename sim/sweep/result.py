@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import csv
 import io
-import itertools
 import os
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from sloshtray.files import header_lines, read_csv_header
+from sloshtray.files import header_lines, read_csv_text
 from sloshtray.sim.sweep.grid import format_value
 from sloshtray.sim.sweep.store import SCHEMA, TEXT_COLUMNS
 from sloshtray.units import column_units
@@ -38,14 +37,14 @@ class SweepResult:
     @classmethod
     def read(cls, path: str | os.PathLike[str]) -> SweepResult:
         """The sweep file at ``path``."""
-        lines = Path(path).read_text().splitlines(keepends=True)
-        if lines and not lines[-1].endswith("\n"):  # torn by a crash: not a row (resume cuts it)
-            lines.pop()
-        head = list(itertools.takewhile(lambda line: line.startswith("#"), lines))
-        table = list(csv.reader(io.StringIO("".join(lines[len(head) :]))))
+        text = Path(path).read_text()
+        if text and not text.endswith("\n"):  # torn by a crash: not a row (resume cuts it)
+            text = text[: text.rfind("\n") + 1]
+        header, rest, _ = read_csv_text(text)
+        table = list(csv.reader(io.StringIO(rest)))
         columns = tuple(table[0]) if table else ()
         cells = np.array(table[1:], dtype=str).reshape(len(table) - 1 if table else 0, len(columns))
-        return _upgraded(cls(read_csv_header([line.rstrip("\n") for line in head]), columns, cells))
+        return _upgraded(cls(header, columns, cells))
 
     def __len__(self) -> int:
         return self.cells.shape[0]

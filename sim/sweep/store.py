@@ -14,13 +14,12 @@ import contextlib
 import csv
 import fcntl
 import io
-import itertools
 import os
 from pathlib import Path
 from typing import IO, Any
 
 from sloshtray.errors import InputError
-from sloshtray.files import csv_header, named_os_error, read_csv_header
+from sloshtray.files import csv_header, named_os_error, read_csv_text
 from sloshtray.sim.sweep.grid import INPUT_COLUMNS, SweepPoint, format_value
 
 SCHEMA = "sloshtray.sweep/2"
@@ -95,15 +94,14 @@ class SweepStore:
                 f"The sweep file '{self.path}' is not UTF-8 text, so not a sweep to resume; give "
                 "another --out or remove it."
             ) from None
-        lines = text.splitlines()
-        head = list(itertools.takewhile(lambda line: line.startswith("#"), lines))
-        schema = read_csv_header(head).get("schema", SCHEMA)
+        header, table, head_lines = read_csv_text(text)
+        schema = header.get("schema", SCHEMA)
         if schema != SCHEMA:
             raise InputError(
                 f"The sweep file '{self.path}' has schema {schema!r}, not {SCHEMA!r}, and cannot "
                 "be resumed (it can still be read and plotted); give another --out or remove it."
             )
-        rows = list(csv.reader(io.StringIO(text[sum(len(line) + 1 for line in head) :])))
+        rows = list(csv.reader(io.StringIO(table)))
         if not rows or rows[0] != self.columns:
             raise InputError(
                 f"The sweep file '{self.path}' has other columns than this sweep writes; "
@@ -115,7 +113,7 @@ class SweepStore:
             text = text[: text.rfind("\n") + 1]
             os.truncate(self.path, len(text.encode()))
             rows = rows[:-1]
-        for line, row in enumerate(rows[1:], start=2 + len(head)):
+        for line, row in enumerate(rows[1:], start=2 + head_lines):
             if len(row) != len(self.columns):
                 raise InputError(
                     f"The sweep file '{self.path}', line {line}, has {len(row)} cells; "
