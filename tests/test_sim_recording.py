@@ -10,9 +10,11 @@ import collections
 import json
 import os
 import shutil
+import signal
 import socket
 import subprocess
 import sys
+import time
 
 import pytest
 import rerun as rr
@@ -28,18 +30,56 @@ PHYSICS_RATE = 1000.0
 POSE_RATE = 50.0
 
 
+# rerun-sdk installs its CLI beside the interpreter, whether or not that folder is on PATH.
+RERUN = shutil.which("rerun", path=os.path.dirname(sys.executable)) or shutil.which("rerun")
+
+
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
     """One CLI run of the default task on the Martini glass with both outputs, streamed live too
-    (--connect) to a rerun gRPC server this test hosts: the file is the same with it."""
+    (--connect) to a rerun gRPC server this test hosts: the file is the same with it. With rerun's
+    CLI, the server is ``rerun --save``, which keeps what the live stream sent (``live``)."""
     folder = tmp_path_factory.mktemp("episode")
-    rrd, record = folder / "martini.rrd", folder / "martini.json"
-    server = rr.RecordingStream("sloshtray-test-viewer")
-    url = serve(server, grpc_port=_free_port())
+    rrd, record, live = folder / "martini.rrd", folder / "martini.json", folder / "live.rrd"
+    port = _free_port()
+    if RERUN is None:
+        server = rr.RecordingStream("sloshtray-test-viewer")
+        url = serve(server, grpc_port=port)
+    else:
+        saving = [RERUN, "--port", str(port), "--save", str(live)]
+        viewer = subprocess.Popen(
+            saving,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            preexec_fn=_default_interrupt,  # a pytest-xdist worker ignores SIGINT, its child too
+        )
+        url = f"rerun+http://127.0.0.1:{port}/proxy"
+        _wait_for_listener(port)
     words = ["episode", "martini", "--rrd", str(rrd), "--json", str(record), "--connect", url]
     status = main(words)
-    server.disconnect()
-    return status, rrd, json.loads(record.read_text())
+    if RERUN is None:
+        server.disconnect()
+    else:
+        viewer.send_signal(signal.SIGINT)  # its Ctrl-C: the file closed, the server stopped
+        try:
+            viewer.wait(timeout=60)
+        finally:
+            viewer.kill()
+    return status, rrd, json.loads(record.read_text()), live if RERUN else None
+
+
+def _default_interrupt() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+def _wait_for_listener(port: int) -> None:
+    for _ in range(200):
+        try:
+            socket.create_connection(("127.0.0.1", port), timeout=0.1).close()
+            return
+        except OSError:
+            time.sleep(0.05)
+    raise RuntimeError(f"rerun --save did not listen on port {port}")
 
 
 def _free_port() -> int:
@@ -50,7 +90,10 @@ def _free_port() -> int:
 
 @pytest.fixture(scope="module")
 def chunks(run):
-    _, rrd, _ = run
+    return _chunks(run[1])
+
+
+def _chunks(rrd):
     reader = rr.chunk.RrdReader(rrd)
     rows: collections.Counter[str] = collections.Counter()
     static: set[str] = set()
@@ -65,7 +108,7 @@ def chunks(run):
 
 
 def test_command_succeeds_and_writes_the_flat_record(run):
-    status, rrd, record = run
+    status, rrd, record, _ = run
     assert status == 0 and rrd.stat().st_size > 0
     for key in (
         "residual_elevation_mm",
@@ -93,7 +136,7 @@ def test_command_succeeds_and_writes_the_flat_record(run):
 
 
 def test_every_trace_has_one_sample_per_physics_step(run, chunks):
-    _, _, record = run
+    _, _, record, _ = run
     _, rows, _, timelines = chunks
     samples = round(record["sim_seconds"] * PHYSICS_RATE) + 1
     expected = [
@@ -110,7 +153,7 @@ def test_every_trace_has_one_sample_per_physics_step(run, chunks):
 
 
 def test_the_3d_scene_has_robot_glass_pendulums_and_paths(run, chunks):
-    _, _, record = run
+    _, _, record, _ = run
     reader, rows, static, _ = chunks
     poses = round(record["sim_seconds"] * POSE_RATE) + 1
     moving = ["shoulder_link", "upper_arm_link", "forearm_link", "wrist_1_link", "wrist_2_link"]
@@ -125,12 +168,19 @@ def test_the_3d_scene_has_robot_glass_pendulums_and_paths(run, chunks):
     assert len(reader.blueprints()) == 1
 
 
-# rerun-sdk installs its CLI beside the interpreter, whether or not that folder is on PATH.
-RERUN = shutil.which("rerun", path=os.path.dirname(sys.executable)) or shutil.which("rerun")
+@pytest.mark.skipif(RERUN is None, reason="rerun-sdk's CLI is not installed beside python")
+def test_rerun_verifies_the_file(run):
+    _, rrd, _, _ = run
+    result = subprocess.run([RERUN, "rrd", "verify", str(rrd)], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
 
 
 @pytest.mark.skipif(RERUN is None, reason="rerun-sdk's CLI is not installed beside python")
-def test_rerun_verifies_the_file(run):
-    _, rrd, _ = run
-    result = subprocess.run([RERUN, "rrd", "verify", str(rrd)], capture_output=True, text=True)
-    assert result.returncode == 0, result.stderr
+@pytest.mark.filterwarnings("ignore:RRD file has no footer")  # rerun --save stopped by Ctrl-C
+def test_the_live_viewer_gets_what_the_file_holds(run, chunks):
+    """One stream logs the episode to the file's sink and the viewer's: what ``rerun --save``
+    kept of the live stream has the file's entities, rows and static parts."""
+    _, _, _, live = run
+    _, rows, static, timelines = chunks
+    _, live_rows, live_static, live_timelines = _chunks(live)
+    assert live_rows == rows and live_static == static and live_timelines == timelines

@@ -2,9 +2,10 @@
 
 rerun's own ``rr.script_add_args`` needs rerun when the parser is built, which would make every
 ``--help`` import it; these are the same options declared by hand (light), mapped when the recording
-is logged to rerun's calls: ``RecordingStream.connect_grpc(url)``, ``.serve_relay()`` (a gRPC
-server this process hosts until Ctrl-C; ``.serve_grpc()`` before rerun 0.47) and ``.spawn()`` (a
-viewer process, ``rerun`` on the PATH).
+is logged to rerun's calls: a ``GrpcSink(url)`` (``--spawn``: after ``rr.spawn``, a viewer process,
+``rerun`` on the PATH), set beside the ``--rrd`` file's sink on the one stream that logs the episode,
+or ``RecordingStream.serve_relay()`` (a gRPC server this process hosts until Ctrl-C;
+``.serve_grpc()`` before rerun 0.47; its stream outlives the file, which is written by its own).
 They exclude each other and go with ``--rrd FILE``, which stays the default, headless output.
 """
 
@@ -42,15 +43,26 @@ class LiveViewer:
     mode: str
     url: str | None = None
 
-    def start(self, rec: rr.RecordingStream, blueprint: rrb.Blueprint) -> None:
-        """Point ``rec`` at the viewer (before anything is logged)."""
-        if self.mode == "connect":
-            rec.connect_grpc(self.url, default_blueprint=blueprint)
-        elif self.mode == "serve":
-            url = serve(rec, default_blueprint=blueprint)
-            print(f"serving the recording at {url} (open it with `rerun {url}`)", file=sys.stderr)
-        else:
-            rec.spawn(default_blueprint=blueprint)
+    @property
+    def serves(self) -> bool:
+        """--serve: the stream hosts the viewer's server and outlives the episode (until Ctrl-C)."""
+        return self.mode == "serve"
+
+    def sink(self) -> rr.GrpcSink:
+        """The sink that streams to the viewer (--connect's URL; --spawn starts the viewer first),
+        to set beside the file's on one stream (``RecordingStream.set_sinks``)."""
+        import rerun as rr
+
+        if self.mode == "spawn":
+            rr.spawn(connect=False)
+            return rr.GrpcSink()  # the spawned viewer's address, rerun's default
+        assert self.mode == "connect", "--serve hosts its own server: start_server"
+        return rr.GrpcSink(self.url)
+
+    def start_server(self, rec: rr.RecordingStream, blueprint: rrb.Blueprint) -> None:
+        """--serve: host ``rec`` on a gRPC server in this process (before anything is logged)."""
+        url = serve(rec, default_blueprint=blueprint)
+        print(f"serving the recording at {url} (open it with `rerun {url}`)", file=sys.stderr)
 
     def flush(self, rec: rr.RecordingStream) -> None:
         """Send everything logged to the viewer; one sentence if it stopped answering."""

@@ -16,6 +16,7 @@ for (:mod:`~sloshtray.sim.recording.live`).
 
 from __future__ import annotations
 
+import contextlib
 import os
 import uuid
 from dataclasses import dataclass
@@ -219,7 +220,9 @@ def write_recording(
     live: LiveViewer | None = None,
 ) -> rr.RecordingStream | None:
     """Write the episode's .rrd file at ``path`` (whole or not at all; None: no file), with its
-    blueprint, and stream it to the ``live`` viewer (its stream returned, still serving).
+    blueprint, and stream it to the ``live`` viewer; the episode is logged once, to both sinks of
+    one stream, unless ``live`` serves (--serve: the file needs its stream closed, the server keeps
+    its own open), whose stream is returned, still serving.
 
     Each recording gets its own id (the viewer merges recordings that share one; the file and the
     live stream share theirs) and is named ``name`` in the viewer (the command that wrote it);
@@ -228,22 +231,35 @@ def write_recording(
     blueprint = episode_blueprint(cross_elevation is not None)
     recording_id = uuid.uuid4()
     logged = (model, traces, elevation, joint_names, bodies, surface, cross_elevation)
-    if path is not None:
-        rec = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id, send_properties=False)
-        with atomic_path(path) as tmp:
-            rec.save(tmp, default_blueprint=blueprint)
-            rec.send_recording_name(name)
-            log_episode(rec, *logged)
+    serving = live if live is not None and live.serves else None
+    viewer = None if serving is not None else live
+    if path is not None or viewer is not None:
+        with atomic_path(path) if path is not None else contextlib.nullcontext() as tmp:
+            rec = rr.RecordingStream(
+                APPLICATION_ID, recording_id=recording_id, send_properties=False
+            )
+            sinks = [] if tmp is None else [rr.FileSink(tmp)]
+            if viewer is not None:
+                sinks.append(viewer.sink())
+            rec.set_sinks(*sinks, default_blueprint=blueprint)
+            _log(rec, name, logged)
+            if viewer is not None:
+                viewer.flush(rec)  # one sentence if the viewer stopped answering
             rec.flush()
             rec.disconnect()
-    if live is None:
+    if serving is None:
         return None
     rec = rr.RecordingStream(APPLICATION_ID, recording_id=recording_id, send_properties=False)
-    live.start(rec, blueprint)
+    serving.start_server(rec, blueprint)
+    _log(rec, name, logged)
+    serving.flush(rec)
+    return rec
+
+
+def _log(rec: rr.RecordingStream, name: str, logged: tuple) -> None:
+    """The recording's name, then the episode (:func:`log_episode`)."""
     rec.send_recording_name(name)
     log_episode(rec, *logged)
-    live.flush(rec)
-    return rec
 
 
 def write_episode_recording(
