@@ -28,21 +28,39 @@ def test_the_head_splits_off_whole_and_the_table_stays_as_written():
     assert read_csv_text(table) == ({}, table, 0)
 
 
-def test_a_sweep_file_with_crlf_line_ends_is_read_and_resumed(tmp_path):
-    path = tmp_path / "s.csv"
-    points = [SweepPoint(0.3, d, 0.45, 0.234, "tray") for d in (1.2, 1.6)]
-    columns = [*INPUT_COLUMNS, "max_pitch"]
-    with SweepStore(path, columns, {"model": "abc"}) as store:
-        for k, point in enumerate(points):
+POINTS = [SweepPoint(0.3, d, 0.45, 0.234, "tray") for d in (1.2, 1.6)]
+COLUMNS = [*INPUT_COLUMNS, "max_pitch"]
+
+
+def _crlf_sweep(path) -> None:
+    """A sweep file of POINTS (max_pitch 0.1, 0.2) whose lines end in \\r\\n."""
+    with SweepStore(path, COLUMNS, {"model": "abc"}) as store:
+        for k, point in enumerate(POINTS):
             store.append({**point.cells(), "max_pitch": 0.1 * (k + 1)})
     _to_crlf(path)
-    with SweepStore(path, columns, {"model": "abc"}) as resumed:
-        assert all(resumed.is_done(p) for p in points)
+
+
+def test_a_sweep_file_with_crlf_line_ends_is_read_and_resumed(tmp_path):
+    path = tmp_path / "s.csv"
+    _crlf_sweep(path)
+    with SweepStore(path, COLUMNS, {"model": "abc"}) as resumed:
+        assert all(resumed.is_done(p) for p in POINTS)
         assert not resumed.is_done(SweepPoint(0.3, 2.0, 0.45, 0.234, "tray"))
     result = SweepResult.read(path)
     assert result.header["schema"] == "sloshtray.sweep/2"
     assert result.column("max_pitch").tolist() == [0.1, 0.2]
     assert result.text("model").tolist() == ["abc", "abc"]
+
+
+def test_a_torn_last_line_of_a_crlf_sweep_file_is_cut_off_and_no_more(tmp_path):
+    path = tmp_path / "s.csv"
+    _crlf_sweep(path)
+    whole = path.read_bytes()
+    path.write_bytes(whole + b"0.3,2.0,450")  # a crash during the next row's write
+    with SweepStore(path, COLUMNS, {"model": "abc"}) as resumed:
+        assert all(resumed.is_done(p) for p in POINTS)
+    assert path.read_bytes() == whole
+    assert SweepResult.read(path).column("max_pitch").tolist() == [0.1, 0.2]
 
 
 def test_a_trajectory_csv_with_crlf_line_ends_reads_as_written(tmp_path):

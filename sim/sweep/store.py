@@ -110,8 +110,8 @@ class SweepStore:
         if not text.endswith("\n"):
             # A crash during a write left a torn line: drop it, its point will be computed again.
             # Cut in place (rewriting the file would put every row at risk of the next crash).
-            text = text[: text.rfind("\n") + 1]
-            os.truncate(self.path, len(text.encode()))
+            # In bytes: read_text turned \r\n line ends into \n, so the text is shorter.
+            os.truncate(self.path, self.path.read_bytes().rfind(b"\n") + 1)
             rows = rows[:-1]
         for line, row in enumerate(rows[1:], start=2 + head_lines):
             if len(row) != len(self.columns):
