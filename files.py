@@ -233,6 +233,17 @@ def _non_finite_field(value: Any, where: str = "") -> str | None:
     return None
 
 
+def check_finite(record: Any, consequence: str = "there is no result") -> None:
+    """Refuse a JSON-ready result holding NaN or inf (SloshtrayError naming the field and saying
+    ``consequence``): a command prints or writes such a result never, so it never exits 0 with one."""
+    found = _non_finite_field(record)
+    if found is not None:
+        raise SloshtrayError(
+            f"The result field '{found.lstrip('.')}' is not a finite number, so {consequence}; "
+            "the inputs are outside what the model can compute."
+        )
+
+
 def versioned(record: Mapping[str, Any], schema: str) -> dict[str, Any]:
     """``record`` headed by its schema id (e.g. "sloshtray.plan/1"), the sloshtray version that
     wrote it, as every JSON document and CSV header of the command line is, and the units of its
@@ -290,12 +301,7 @@ def write_json(
     ``now``: see :func:`atomic_output`); a NaN or infinite number in it is a SloshtrayError naming
     the field, never a file claiming a result it lacks."""
     record = versioned(record, schema)
-    found = _non_finite_field(record)
-    if found is not None:
-        raise SloshtrayError(
-            f"The result field '{found.lstrip('.')}' is not a finite number, so '{path}' was not "
-            "written; the inputs are outside what the model can compute."
-        )
+    check_finite(record, f"'{path}' was not written")
     with atomic_output(path, now=now) as handle:
         json.dump(record, handle, indent=2, allow_nan=False)
         handle.write("\n")

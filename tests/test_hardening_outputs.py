@@ -115,6 +115,21 @@ def test_nan_in_a_json_result_is_refused_naming_the_field(tmp_path):
     assert os.listdir(tmp_path) == []
 
 
+def test_a_replay_never_prints_nan_and_exits_0(tmp_path, capsys):
+    from sloshtray.resources import asset_path
+
+    stem = "RD_2D_0.3m_6.8s_720deg"
+    trajectory = asset_path("data", "antisloshing", "traces", f"{stem}_trajectory.csv")
+    # It printed 'peak predicted nan mm' and exited 0 (no --json to refuse the NaN).
+    assert main(["replay", str(trajectory), "--tracked-point-height", "1e308"]) == 2
+    assert "--tracked-point-height must lie within ±1000 m" in _one_sentence(capsys)
+    height = tmp_path / f"{stem}_height.csv"  # finite, absurd: the comparison overflows to NaN
+    height.write_text("t_s,height_mm\n0,1e308\n1,1e308\n2,-1e308\n")
+    assert main(["replay", str(trajectory), "--height", str(height)]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and "is not a finite number, so there is no result" in captured.err
+
+
 def test_outputs_published_together_appear_only_when_the_block_succeeds(tmp_path):
     with contextlib.suppress(RuntimeError), published_together():
         with atomic_output(tmp_path / "first.txt") as handle:

@@ -17,7 +17,13 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from sloshtray.errors import InputError
-from sloshtray.files import atomic_output, check_outputs, check_plot_path, write_json
+from sloshtray.files import (
+    atomic_output,
+    check_finite,
+    check_outputs,
+    check_plot_path,
+    write_json,
+)
 
 if TYPE_CHECKING:  # the declarations stay light: the models load when the command runs
     from sloshtray.sim.replay.measured_trace import MeasuredTrace
@@ -80,6 +86,7 @@ def run(args: argparse.Namespace) -> int:
     model, origin = resolve_model(args.container, args.pendulums, args.model)
     setup = make_setup(model, origin, args.damping, args.tracked_point_height)
     result = replay_traces(setup, traces)
+    check_finite(result.to_record())  # before a line is printed
     misaligned = [_shift_warning(t.trace, t.comparison) for t in result.traces]
     for one in result.traces:
         print(line_of(one.comparison))
