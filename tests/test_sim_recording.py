@@ -7,6 +7,7 @@ The .rrd is read back with rerun's own reader (``rerun.chunk.RrdReader``) and ch
 from __future__ import annotations
 
 import collections
+import contextlib
 import json
 import os
 import shutil
@@ -45,31 +46,42 @@ def run(tmp_path_factory):
     if RERUN is None:
         server = rr.RecordingStream("sloshtray-test-viewer")
         url = serve(server, grpc_port=port)
-    else:
+    else:  # rerun's launcher runs the viewer binary as its child: one process group for both
         saving = [RERUN, "--port", str(port), "--save", str(live)]
         viewer = subprocess.Popen(
             saving,
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
+            start_new_session=True,
             preexec_fn=_default_interrupt,  # a pytest-xdist worker ignores SIGINT, its child too
         )
         url = f"rerun+http://127.0.0.1:{port}/proxy"
-        _wait_for_listener(port)
     words = ["episode", "martini", "--rrd", str(rrd), "--json", str(record), "--connect", url]
-    status = main(words)
-    if RERUN is None:
-        server.disconnect()
-    else:
-        viewer.send_signal(signal.SIGINT)  # its Ctrl-C: the file closed, the server stopped
-        try:
-            viewer.wait(timeout=60)
-        finally:
-            viewer.kill()
+    try:
+        if RERUN is not None:
+            _wait_for_listener(port)
+        status = main(words)
+    finally:
+        if RERUN is None:
+            server.disconnect()
+        else:
+            _stop(viewer)
     return status, rrd, json.loads(record.read_text()), live if RERUN else None
 
 
 def _default_interrupt() -> None:
     signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
+def _stop(viewer: subprocess.Popen) -> None:
+    """Ctrl-C to the viewer's process group (its file closed), waited for; killed after 60 s."""
+    with contextlib.suppress(ProcessLookupError):
+        os.killpg(viewer.pid, signal.SIGINT)
+        for _ in range(600):
+            viewer.poll()  # reaped, so that only the living count
+            os.killpg(viewer.pid, 0)  # ProcessLookupError once every process of it is gone
+            time.sleep(0.1)
+        os.killpg(viewer.pid, signal.SIGKILL)
 
 
 def _wait_for_listener(port: int) -> None:
