@@ -28,7 +28,7 @@ def finite_float(text: str) -> float:
         raise argparse.ArgumentTypeError(f"expected a number, not {text!r}") from None
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"expected a finite number, not {text!r}")
-    return value
+    return value + 0.0  # -0.0 is 0 (it was printed and written as '-0')
 
 
 def whole_number(text: str) -> int:

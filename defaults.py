@@ -22,6 +22,9 @@ MAX_PITCH = 0.35  # [rad] --fastest limit
 MAX_ACCELERATION = 5.0  # [m/s^2] --fastest limit
 RESIDUAL_PERIODS = 3  # the residual window: this many first-mode periods after the move
 WALL_THICKNESS = 0.002  # [m] the simulated glass's wall
+MAX_LENGTH = 1e3
+"""[m] The largest length or coordinate any input takes (a distance, a task's point, a trajectory's
+position, a pivot height): far beyond any arm, and finite in every sum and in a table's mm."""
 
 # The choices the option declarations offer (kept here, light, so that ``--help`` imports no
 # numerical stack; the modules that implement them check against the same tuples).

@@ -25,6 +25,7 @@ from sloshtray.defaults import (
     CONTROL_MODES,
     DISTANCE,
     DURATION,
+    MAX_LENGTH,
     METHOD,
     PIVOT_HEIGHT,
     RESIDUAL_PERIODS,
@@ -317,6 +318,8 @@ def plan_maneuver(
     reuses it across durations), default made here.
     """
     _positive("distance", distance, "m")
+    if distance > MAX_LENGTH:  # a move of 1e308 m overflowed into 'a pitch of nan rad'
+        raise InputError(f"The distance must be at most {MAX_LENGTH:g} m, not {distance!r} m.")
     _positive("duration", duration, "s")
     check_sample_rate(model, sample_rate)
     hold = RESIDUAL_PERIODS * first_mode_period(model) if hold is None else hold

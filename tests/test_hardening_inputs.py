@@ -243,3 +243,22 @@ def test_a_trajectory_or_start_beyond_a_kilometre_is_named(tmp_path, capsys):
     _refused([*episode, "--trajectory", str(csv)], capsys, "far_trajectory.csv, line 4", "±1000 m")
     _refused([*episode, "--start=1e308,0.3,0.25"], capsys, "start", "1e+308", "±1000 m")
     assert sorted(os.listdir(tmp_path)) == ["far_trajectory.csv"]
+
+
+def test_huge_lengths_masses_and_ranges_and_negative_zero(record, tmp_path, capsys):
+    path = tmp_path / "m.json"
+    path.write_text(json.dumps(record))
+    plan = ["plan", str(path)]  # three tracebacks and a 'pitch of nan rad' before
+    _refused([*plan, "--distance", "1e308"], capsys, "distance", "1000 m", "1e+308")
+    _refused([*plan, "--pivot-height", "1e308"], capsys, "pivot height", "1e+308")
+    _refused([*plan, "--tray-mass", "1e308"], capsys, "tray mass", "10000 kg", "1e+308")
+    out = tmp_path / "s.csv"  # it was a failed row and exit 1
+    sweep = ["sweep", str(path), "--duration", "1.6", "--out", str(out)]
+    _refused([*sweep, "--tray-mass", "1e308"], capsys, "tray mass", "1e+308")
+    robustness = ["robustness", str(path), "--method", "tray", "--csv", str(out)]
+    # linspace overflowed to NaN: 'lists nan', a value the user never wrote
+    _refused([*robustness, "--frequency-error=-1e308:1e308:3"], capsys, "'-1e308:1e308:3'")
+    assert not out.exists()
+    assert main([*robustness, "--damping", "-0.0", "--frequency-error=-0.0"]) == 0
+    assert "ζ 0:" in capsys.readouterr().out  # was 'ζ -0: -0.00..-0.00 %'
+    assert out.read_text().splitlines()[-1].startswith("frequency,0.0,tray,0,")

@@ -33,12 +33,12 @@ from sloshtray.control.task.path import (
     fitted_to_samples,
     through_points,
 )
+from sloshtray.defaults import MAX_LENGTH
 from sloshtray.errors import InputError
 from sloshtray.resources import asset_path
 
 DEFAULT_TOLERANCE = 0.005  # [m]
 MAX_YAW = 2 * np.pi  # [rad] each yaw angle of a task lies within one turn of zero
-MAX_COORDINATE = 1e3  # [m] far beyond any arm, so that a task's lengths stay finite in its sums
 _FIELDS = (
     "start",
     "goal",
@@ -82,9 +82,9 @@ def _point(name: str, value: Any) -> np.ndarray:
         point = np.asarray(value, dtype=float) if numbers else np.zeros(0)
     except (TypeError, ValueError):
         point = np.zeros(0)
-    if point.shape != (3,) or not np.all(np.abs(point) <= MAX_COORDINATE):
+    if point.shape != (3,) or not np.all(np.abs(point) <= MAX_LENGTH):
         raise InputError(
-            f"The task field '{name}' must be 3 coordinates within ±{MAX_COORDINATE:g} m, "
+            f"The task field '{name}' must be 3 coordinates within ±{MAX_LENGTH:g} m, "
             f"not {value!r}."
         )
     return point
@@ -192,10 +192,10 @@ def task_from_mapping(
         samples = samples[0] + scale * (samples - samples[0])
         if "start" in fields:
             samples = samples - samples[0] + _point("start", fields["start"])
-        if not np.all(np.abs(samples) <= MAX_COORDINATE):
+        if not np.all(np.abs(samples) <= MAX_LENGTH):
             raise InputError(
                 f"The path {str(fields['path'])!r} (scale {scale:g}) reaches beyond "
-                f"±{MAX_COORDINATE:g} m; a task's points lie within that."
+                f"±{MAX_LENGTH:g} m; a task's points lie within that."
             )
         geometric = fitted_to_samples(samples)
         start, goal = geometric.points[0], geometric.points[-1]

@@ -67,6 +67,7 @@ def _task_sweep(args: argparse.Namespace) -> tuple[str, list[float]]:
 
 def run(args: argparse.Namespace) -> int:
     """Run the sweep, write rows as they finish, then the optional plot."""
+    from sloshtray.control.tray_system import check_tray
     from sloshtray.identification.model_json import model_to_dict
     from sloshtray.identification.model_source import container_spec, load_model
     from sloshtray.sim.sweep.grid import parse_method_list, parse_number_list, sweep_points
@@ -94,6 +95,8 @@ def run(args: argparse.Namespace) -> int:
         parse_number_list(args.pivot_height, "--pivot-height", positive=True),
         parse_method_list(args.method, methods),
     )
+    for point in points:  # a tray beyond the planner's bounds fails every point: refused first
+        check_tray(point.pivot_height, point.tray_mass)
     model = load_model(args.model, n_pendulums=args.pendulums)
     if args.sim or args.fe:  # every point would fail on it: refused before any point runs
         container_spec(args.model, model.container, "--sim and --fe need")

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sloshtray.control.task.task import MAX_COORDINATE
+from sloshtray.defaults import MAX_LENGTH
 from sloshtray.errors import InputError
 
 TRAJECTORY_HEADER = ("t_s", "x_m", "y_m", "z_m", "qx", "qy", "qz", "qw")
@@ -122,12 +122,12 @@ def read_trajectory(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarra
         raise InputError(
             f"{path}, line {line_numbers[row]}: the quaternion has norm {norm[row]:.6g}, not 1."
         )
-    far = np.abs(table[:, 1:4]).max(axis=1) > MAX_COORDINATE
+    far = np.abs(table[:, 1:4]).max(axis=1) > MAX_LENGTH
     if np.any(far):
         row = int(np.argmax(far))
         raise InputError(
             f"{path}, line {line_numbers[row]}: the position {table[row, 1:4].tolist()} m lies "
-            f"beyond ±{MAX_COORDINATE:g} m."
+            f"beyond ±{MAX_LENGTH:g} m."
         )
     steps = np.diff(table[:, 0])
     if np.ptp(steps) > _UNIFORM_TOLERANCE * steps.mean():

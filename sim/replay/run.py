@@ -173,12 +173,12 @@ def make_setup(
 ) -> Setup:
     """The setup of a replay with ``model`` (``source``: identified, analytic, given): the Stokes
     estimate for an upright cylinder, and, for an identified one, its closed-form model to compare."""
-    from sloshtray.control.task.task import MAX_COORDINATE
+    from sloshtray.defaults import MAX_LENGTH
     from sloshtray.identification.analytic import cylinder_model
 
-    if not abs(tracked_point_height) <= MAX_COORDINATE:  # 1e308 m gave NaN predictions
+    if not abs(tracked_point_height) <= MAX_LENGTH:  # 1e308 m gave NaN predictions
         raise InputError(
-            f"--tracked-point-height must lie within ±{MAX_COORDINATE:g} m, not "
+            f"--tracked-point-height must lie within ±{MAX_LENGTH:g} m, not "
             f"{tracked_point_height!r} m."
         )
     radius, depth, cylinder = container_size(model)

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from sloshtray.control.task.task import MAX_COORDINATE
+from sloshtray.defaults import MAX_LENGTH
 from sloshtray.errors import InputError
 from sloshtray.rotations import R_FLANGE_CONTAINER
 from sloshtray.sim.robot.description import RobotDescription, load_robot
@@ -58,9 +58,9 @@ class TaskPlacement:
         if start is None or direction is None:
             robot = robot or load_robot()
         start_point = np.asarray(robot.task_start if start is None else start, dtype=float)
-        if start_point.shape != (3,) or not np.all(np.abs(start_point) <= MAX_COORDINATE):
+        if start_point.shape != (3,) or not np.all(np.abs(start_point) <= MAX_LENGTH):
             raise InputError(
-                f"start must be 3 coordinates within ±{MAX_COORDINATE:g} m, got {start!r}."
+                f"start must be 3 coordinates within ±{MAX_LENGTH:g} m, got {start!r}."
             )
         heading = np.asarray(robot.task_direction if direction is None else direction, dtype=float)
         if heading.shape == (2,):

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sloshtray.arguments import finite_float, positive_int
+from sloshtray.defaults import MAX_LENGTH
 from sloshtray.errors import InputError
 
 MAX_LIST_LENGTH = 10_000
@@ -16,10 +17,6 @@ MAX_LIST_LENGTH = 10_000
 
 MAX_POINTS = 100_000
 """Points one sweep may have: at a plan's ~0.1 s each, a day of one core."""
-
-MAX_LENGTH = 1e3
-"""[m] The largest distance or pivot height a sweep takes: far beyond any arm, and finite in the
-CSV's mm."""
 
 
 @dataclass(frozen=True)
@@ -75,6 +72,8 @@ def parse_number_list(text: str, option: str, *, positive: bool = False) -> list
                 raise ValueError
             start, stop = finite_float(parts[0]), finite_float(parts[1])
             count = positive_int(parts[2])
+            if not np.isfinite(stop - start):  # 'lists nan', from linspace's overflow
+                raise ValueError
             values = None if count > MAX_LIST_LENGTH else np.linspace(start, stop, count).tolist()
         else:
             values = [finite_float(v) for v in text.split(",") if v.strip()]
