@@ -6,7 +6,10 @@ output's derivatives up to 2N' + 4 = 8). The via-points are points of the flat-o
 given as samples (a CSV's geometry) is fitted by the penalised least-squares B-spline of degree 9
 with up to ``MAX_SEGMENTS`` segments (Eilers and Marx's P-spline: the squares of the coefficients'
 third differences added with the weight ``SMOOTHING``, relative), its ends held (weights 1e4); only
-its geometry is used. The penalty keeps the fit's high derivatives near those of the geometry: the
+its geometry is used (up to ten samples: the curve through them, as through via-points). The user's
+path is then the polyline of the samples: the fit's distance from it (both ways, ``fit_deviation``)
+and the container's (:func:`.tray_pose.path_deviation`) are measured from the samples, not from
+the fit. The penalty keeps the fit's high derivatives near those of the geometry: the
 plain least-squares fit follows each segment with its own polynomial, and its 4th to 8th derivatives,
 which the tray's correction terms multiply by ṡ⁴..ṡ⁸, came out 10-1000 times larger than the
 path's bends give (the AntiSloshing ``TRD_3D`` path at 0.35: |c⁗| 3e6 m at its ends against 2e4 in
@@ -20,6 +23,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.interpolate import BSpline, make_interp_spline
+from scipy.spatial import cKDTree
 
 from sloshtray.errors import InputError
 
@@ -42,6 +46,13 @@ class GeometricPath:
     )  # (n, 3) the points it passes through (start, via..., goal) or the fit's ends
     nodes: np.ndarray  # (n,) their parameters
     fitted: bool = False  # fitted to a sampled path (re-timed on the path time law)
+    samples: np.ndarray | None = None  # (m, 3) the samples a least-squares fit stands for
+    fit_deviation: float = 0.0  # [m] the fit's largest distance from the samples, both ways
+
+    @property
+    def reference(self) -> np.ndarray:
+        """The polyline (m, 3) the path stands for: the user's samples, else the curve itself."""
+        return self.dense(4001) if self.samples is None else self.samples
 
     def derivatives(self, u: np.ndarray, orders: int) -> np.ndarray:
         """c^(j)(u) for j = 0..orders−1, (orders, T, 3)."""
@@ -84,6 +95,19 @@ def check_polyline(points: np.ndarray, names: list[str]) -> None:
             )
 
 
+def polyline_distance(points: np.ndarray, polyline: np.ndarray) -> np.ndarray:
+    """Distance (T,) [m] of each point (T, 3) from the polyline (m, 3): from the two segments about
+    its nearest vertex."""
+    _, nearest = cKDTree(polyline).query(points)
+    distance = np.full(points.shape[0], np.inf)
+    for first in (np.maximum(nearest - 1, 0), np.minimum(nearest, polyline.shape[0] - 2)):
+        start, step = polyline[first], polyline[first + 1] - polyline[first]
+        length2 = np.maximum((step**2).sum(axis=1), 1e-30)
+        u = np.clip(((points - start) * step).sum(axis=1) / length2, 0.0, 1.0)
+        distance = np.minimum(distance, np.linalg.norm(start + u[:, None] * step - points, axis=1))
+    return distance
+
+
 def _chord_nodes(points: np.ndarray) -> np.ndarray:
     lengths = np.linalg.norm(np.diff(points, axis=0), axis=1)
     nodes = np.concatenate([[0.0], np.cumsum(lengths)])
@@ -111,7 +135,7 @@ def fitted_to_samples(samples: np.ndarray) -> GeometricPath:
     if samples.shape[0] < 2:
         raise InputError("The path does not move: all its points coincide within 1 µm.")
     if samples.shape[0] <= DEGREE + 1:
-        return replace(through_points(samples), fitted=True)
+        return replace(through_points(samples), fitted=True)  # through every sample
     nodes = _chord_nodes(samples)
     segments = min(MAX_SEGMENTS, (samples.shape[0] - 1) // (DEGREE + 1))
     knots = np.concatenate([np.zeros(DEGREE), np.linspace(0.0, 1.0, segments + 1), np.ones(DEGREE)])
@@ -125,4 +149,9 @@ def fitted_to_samples(samples: np.ndarray) -> GeometricPath:
     coefficients = np.linalg.solve(normal + penalty, basis.T @ (weights[:, None] * samples))
     spline = BSpline(knots, coefficients, DEGREE)
     ends = spline(np.array([0.0, 1.0]))
-    return GeometricPath(spline, ends, np.array([0.0, 1.0]), fitted=True)
+    path = GeometricPath(spline, ends, np.array([0.0, 1.0]))
+    dense = path.dense(4001)
+    both_ways = max(
+        polyline_distance(samples, dense).max(), polyline_distance(dense, samples).max()
+    )
+    return replace(path, fitted=True, samples=samples, fit_deviation=float(both_ways))

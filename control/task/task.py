@@ -68,6 +68,15 @@ class Task:
     tolerance: float
     ramp: float | None = None  # cruise time law: fraction of the duration per speed ramp
 
+    def __post_init__(self) -> None:
+        """Refuse a sampled path whose smooth fit already leaves it by more than the tolerance."""
+        if self.path.fit_deviation > self.tolerance:
+            raise InputError(
+                f"The task's tolerance {self.tolerance * 1e3:g} mm is below the smooth fit's own "
+                f"distance from the sampled path, {self.path.fit_deviation * 1e3:.3g} mm (it cuts "
+                "the tightest bend); give a larger 'tolerance' or a path with gentler bends."
+            )
+
     @property
     def turn(self) -> float:
         """Yaw change [rad] (0 without yaw)."""

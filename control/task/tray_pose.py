@@ -14,11 +14,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from sloshtray.control.large_pitch import hermite_integral
 from sloshtray.control.maneuvers import Design, Motion, flat_motion
 from sloshtray.control.task import jets
+from sloshtray.control.task.path import polyline_distance
 from sloshtray.control.task.task import Task
 from sloshtray.control.task.varying_gravity import VaryingGravityDesign, specific_force
 from sloshtray.errors import InputError
@@ -182,17 +182,10 @@ def check_axial(scale: np.ndarray, duration: float) -> None:
 def path_deviation(
     task: Task, origin: np.ndarray, lift: np.ndarray
 ) -> tuple[np.ndarray, list[float]]:
-    """Distance (T,) [m] of the container origin (without the tray's lift) from the path, and the
-    closest approach [m] to each via-point."""
+    """Distance (T,) [m] of the container origin (without the tray's lift) from the path (the user's
+    samples for a sampled path), and the closest approach [m] to each via-point."""
     points = origin[0] - lift[:, None] * UP
-    dense = task.path.dense(4001)
-    _, nearest = cKDTree(dense).query(points)
-    distance = np.full(points.shape[0], np.inf)
-    for first in (np.maximum(nearest - 1, 0), np.minimum(nearest, dense.shape[0] - 2)):
-        start, step = dense[first], dense[first + 1] - dense[first]  # the two segments about it
-        length2 = np.maximum((step**2).sum(axis=1), 1e-30)
-        u = np.clip(((points - start) * step).sum(axis=1) / length2, 0.0, 1.0)
-        distance = np.minimum(distance, np.linalg.norm(start + u[:, None] * step - points, axis=1))
+    distance = polyline_distance(points, task.path.reference)
     via = [float(np.linalg.norm(points - v, axis=1).min()) for v in task.via]
     return distance, via
 
