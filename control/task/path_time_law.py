@@ -2,9 +2,9 @@
 
 A path driven by someone else's timing (a sampled path, :func:`.path.fitted_to_samples`) is re-timed
 in its own duration T by u = s(t) whose speed ṡ is a clamped B-spline of degree 9 on ``SEGMENTS``
-uniform segments of [0, T]; its first and last ``orders − 1`` coefficients are zero, so the
-derivatives 1..orders−1 of s (≥ 1..r, r = 2N' + 2, as (29) requires of the flat output) vanish at both
-ends and s is C⁹ between. The free coefficients minimise, by Gauss-Newton (Levenberg-Marquardt),
+uniform segments of [0, T] (of degree 2N' + 3 if that is higher, so that every derivative of s
+the tray uses, up to 2N' + 3, is continuous); its first and last r + 1 coefficients are zero, so the
+derivatives 1..r + 1 of s (r = 2N' + 2, as (29) requires of the flat output) vanish at both ends. The free coefficients minimise, by Gauss-Newton (Levenberg-Marquardt),
 
     ∫ |ÿ|² + (w₃/ω)² |y⃛|² + (w₄/ω²)² |y⁽⁴⁾|² dt  +  μ² Σ_j |∫ ÿ_h e^{−iω_j t} dt|² / (L/T)²
 
@@ -16,11 +16,14 @@ state is a linear combination of y⁽²⁾..y⁽ⁿ⁺²⁾, so an uncontrolled 
 integrating by parts (y's derivatives 1..orders−1 vanish at both ends), a constant times the Fourier
 transform of the horizontal ÿ_h at ω_j; the weight μ drives it to zero. s(T) = ∫ṡ = 1 holds
 exactly: the coefficients move in the null space of that linear condition. The start is the cruise
-law (ramp 1/4); a speed below zero is penalised (weight 1e3), and a law that still goes back along
-the path is refused.
+law (ramp 1/4); a speed below zero is penalised (weight 1e3), and a law whose ṡ still dips below
+zero anywhere (its exact minimum, not on the samples) is refused.
 """
 
 from __future__ import annotations
+
+from itertools import pairwise
+from math import factorial
 
 import numpy as np
 from scipy.interpolate import BSpline
@@ -31,7 +34,7 @@ from sloshtray.control.task.path import GeometricPath
 from sloshtray.control.task.time_law import compose, time_law
 from sloshtray.errors import InputError
 
-DEGREE = 9  # of ṡ: s is C⁹, more than the flat output's 2N' + 4 = 8 derivatives need
+DEGREE = 9  # of ṡ at least: s is C⁹, every derivative the tray uses up to N' = 3 (2N' + 3 = 9)
 SEGMENTS = 24  # of ṡ over the duration
 SAMPLES = 400  # quadrature points of the objective
 SMOOTHNESS = (3.0, 30.0)  # w₃, w₄
@@ -53,13 +56,14 @@ def path_time_law(
     """s(t) and its derivatives 0..orders−1, (orders, T), from 0 to 1 along ``path`` in ``duration``,
     derivatives 1..zero_derivatives + 1 zero at both ends, the horizontal ÿ's content at the
     ``uncontrolled`` frequencies [rad/s] nulled, ``omega`` [rad/s] the smoothing time scale."""
+    degree = max(DEGREE, orders - 1)  # s^(orders−1) continuous for any N'
     knots = np.concatenate(
-        [np.zeros(DEGREE), np.linspace(0.0, duration, SEGMENTS + 1), np.full(DEGREE, duration)]
+        [np.zeros(degree), np.linspace(0.0, duration, SEGMENTS + 1), np.full(degree, duration)]
     )
-    count = knots.size - DEGREE - 1
+    count = knots.size - degree - 1
     free = np.arange(zero_derivatives + 1, count - zero_derivatives - 1)
     times = np.linspace(0.0, duration, SAMPLES)
-    rates = _basis(knots, free, times, 5)  # s, ṡ, ... at the samples, per coefficient
+    rates = _basis(knots, degree, free, times, 5)  # s, ṡ, ... at the samples, per coefficient
     areas = rates[0, -1]  # s(T) per coefficient
     phases = np.exp(-1j * np.outer(uncontrolled, times)) * duration / SAMPLES
     acceleration = path.length / duration**2  # the scale of every residual [m/s²]
@@ -83,19 +87,40 @@ def path_time_law(
     cruise = time_law(times, duration, zero_derivatives, 2, START_RAMP)[1]
     start = np.linalg.lstsq(rates[1] @ others, cruise - rates[1] @ closed, rcond=None)[0]
     weights = closed + others @ least_squares(residuals, start, method="lm").x
-    if (rates[1] @ weights).min() < -_ROUNDING / duration:
+    coefficients = np.zeros(count)
+    coefficients[free] = weights
+    slowest = _slowest(BSpline(knots, coefficients, degree))
+    if slowest < -_ROUNDING / duration:
         raise InputError(
-            f"The path cannot be re-timed in {duration:g} s without stopping and going back "
-            "along it; choose a longer duration."
+            f"The task's duration {duration:g} s is too short to re-time the path without stopping "
+            f"and going back along it (speed {slowest * path.length:.3g} m/s); choose a longer "
+            "'duration'."
         )
-    return _basis(knots, free, np.asarray(t, dtype=float), orders) @ weights
+    return _basis(knots, degree, free, np.asarray(t, dtype=float), orders) @ weights
 
 
-def _basis(knots: np.ndarray, free: np.ndarray, t: np.ndarray, orders: int) -> np.ndarray:
+def _slowest(speed: BSpline) -> float:
+    """The least ṡ over the whole move (not only at the samples): ṡ at the ends of its polynomial
+    pieces and at each piece's stationary points, the roots of s̈ (from ṡ's Taylor coefficients
+    at the piece's start)."""
+    edges = np.unique(speed.t)
+    candidates = [edges]
+    for left, right in pairwise(edges):
+        taylor = [speed(left, nu=j) / factorial(j) for j in range(speed.k + 1)]  # ṡ(left + h)
+        slope = np.polynomial.Polynomial(taylor).deriv()
+        if np.any(slope.coef):
+            h = slope.roots().real  # complex ones' real parts too: a point more does no harm
+            candidates.append(left + h[(h > 0) & (h < right - left)])
+    return float(speed(np.concatenate(candidates)).min())
+
+
+def _basis(
+    knots: np.ndarray, degree: int, free: np.ndarray, t: np.ndarray, orders: int
+) -> np.ndarray:
     """s = ∫ṡ and its derivatives 0..orders−1 at t per free coefficient of ṡ (orders, T, free):
     0 before the move, s(T) after it."""
-    count = knots.size - DEGREE - 1
-    speed = BSpline(knots, np.eye(count)[:, free], DEGREE)
+    count = knots.size - degree - 1
+    speed = BSpline(knots, np.eye(count)[:, free], degree)
     duration = knots[-1]
     inside = (t >= 0.0) & (t <= duration)
     out = np.zeros((orders, t.size, free.size))
