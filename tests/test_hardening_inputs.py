@@ -262,3 +262,22 @@ def test_huge_lengths_masses_and_ranges_and_negative_zero(record, tmp_path, caps
     assert main([*robustness, "--damping", "-0.0", "--frequency-error=-0.0"]) == 0
     assert "ζ 0:" in capsys.readouterr().out  # was 'ζ -0: -0.00..-0.00 %'
     assert out.read_text().splitlines()[-1].startswith("frequency,0.0,tray,0,")
+
+
+def test_a_glass_a_direction_and_frequencies_of_1e308(tmp_path, capsys):
+    record = tmp_path / "e.json"
+    episode = ["episode", "cylinder49", "--json", str(record)]
+    # A MuJoCo 'non-finite vertex' traceback; the identify sentence named no option.
+    _refused([*episode, "--wall-thickness", "1e308"], capsys, "wall_thickness", "1e+308")
+    _refused(["identify", "cylinder49", "--fmax", "1e308"], capsys, "--fmax", "1e+308")
+    assert not record.exists()
+    from sloshtray.errors import InputError
+    from sloshtray.identification.fit.frequency_grid import user_grid
+
+    with pytest.raises(InputError, match="at most 10000 Hz"):  # --frequencies 1,1e308
+        user_grid([1.0, 1e308])
+    from sloshtray.sim.robot.workspace import TaskPlacement
+
+    # Its norm overflowed, and the planner was given the direction (0, 0).
+    placement = TaskPlacement.from_options(direction=(1e308, 0.0))
+    assert placement.direction.tolist() == [1.0, 0.0, 0.0]

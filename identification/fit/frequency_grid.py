@@ -20,6 +20,7 @@ from sloshtray.errors import InputError
 DEFAULT_COUNT = 60  # points before the bands are removed
 DEFAULT_BAND = 0.08  # half-width of a left-out band, relative to the peak frequency
 DEFAULT_MARGIN = 0.10  # the frequency of interest lies this much (relative) above the N-th mode
+MAX_FREQUENCY_HZ = 1e4  # far above any sloshing mode of a glass (ω² of 1e308 Hz overflowed)
 
 
 @dataclass(frozen=True)
@@ -74,9 +75,10 @@ def automatic_grid(
     peaks = np.sort(np.asarray(peaks_hz, dtype=float))
     if fmax_hz is None:
         fmax_hz = default_fmax_hz(peaks, top_mode_hz)
-    elif not np.isfinite(fmax_hz) or fmax_hz <= 0:
+    elif not 0 < fmax_hz <= MAX_FREQUENCY_HZ:
         raise InputError(
-            f"The frequency of interest --fmax must be a positive number, not {fmax_hz!r}."
+            f"The frequency of interest --fmax must be a positive number of at most "
+            f"{MAX_FREQUENCY_HZ:g} Hz, not {fmax_hz!r}."
         )
     f = fmax_hz * np.sqrt(np.arange(1, count + 1) / count)
     # Below a mode the model leaves out the band is twice as wide: the model has no pole there, and
@@ -96,8 +98,11 @@ def automatic_grid(
 def user_grid(frequencies_hz: npt.ArrayLike, peaks_hz: npt.ArrayLike = ()) -> FrequencyGrid:
     """A grid given by the user [Hz]; a frequency on an undamped peak is refused (the response is infinite)."""
     f = np.sort(np.asarray(frequencies_hz, dtype=float).ravel())
-    if f.size == 0 or not np.all(np.isfinite(f)) or f[0] <= 0:
-        raise InputError(f"The fit frequencies must be positive numbers, not {f.tolist()!r}.")
+    if f.size == 0 or not (f[0] > 0 and f[-1] <= MAX_FREQUENCY_HZ):
+        raise InputError(
+            f"The fit frequencies must be positive numbers of at most {MAX_FREQUENCY_HZ:g} Hz, "
+            f"not {f.tolist()!r}."
+        )
     for p in np.asarray(peaks_hz, dtype=float):
         hit = np.abs(f - p) <= 1e-6 * p
         if hit.any():

@@ -30,7 +30,7 @@ import numpy as np
 import numpy.typing as npt
 from dm_control import mjcf
 
-from sloshtray.defaults import WALL_THICKNESS
+from sloshtray.defaults import MAX_LENGTH, WALL_THICKNESS
 from sloshtray.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
 from sloshtray.rotations import QUAT_WXYZ_FLANGE_CONTAINER, R_FLANGE_CONTAINER
@@ -74,6 +74,18 @@ class GlassOptions:
         for name in ("stem_length", "bracket_mass"):
             if getattr(self, name) < 0:
                 raise InputError(f"glass option {name} must be >= 0, got {getattr(self, name)!r}")
+        for name in (
+            "wall_thickness",
+            "stem_length",
+            "stem_radius",
+            "foot_radius",
+            "flange_offset",
+        ):
+            if not getattr(self, name) <= MAX_LENGTH:  # 1e308 m gave MuJoCo non-finite vertices
+                raise InputError(
+                    f"glass option {name} must be at most {MAX_LENGTH:g} m, got "
+                    f"{getattr(self, name)!r}"
+                )
 
 
 def damping_coefficients(model: PendulumModel, damping_ratios: npt.ArrayLike | None) -> np.ndarray:

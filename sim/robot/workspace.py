@@ -67,6 +67,8 @@ class TaskPlacement:
             heading = np.append(heading, 0.0)
         if heading.shape != (3,) or not np.all(np.isfinite(heading)):
             raise InputError(f"direction must be 2 or 3 finite numbers, got {direction!r}.")
+        if np.any(heading):  # scaled first: the norm of (1e308, 0) overflowed to a zero direction
+            heading = heading / np.abs(heading).max()
         horizontal = np.linalg.norm(heading[:2])
         if horizontal < 1e-9 or abs(heading[2]) > 1e-9 * horizontal:
             raise InputError(f"direction must be horizontal and nonzero, got {direction!r}.")
