@@ -16,6 +16,7 @@ import numpy.typing as npt
 
 from sloshtray import defaults
 from sloshtray.errors import InputError
+from sloshtray.threads import single_blas_thread
 
 if TYPE_CHECKING:
     from sloshtray.control.planner import Plan
@@ -53,6 +54,7 @@ def _model(model: PendulumModel | str | os.PathLike[str]) -> PendulumModel:
     return load_model(os.fspath(model)) if isinstance(model, str | os.PathLike) else model
 
 
+@single_blas_thread
 def load_model(spec: str | os.PathLike[str], n_pendulums: int = 3) -> PendulumModel:
     """The pendulum model of a model JSON, or of a container identified with the defaults (cached)."""
     from sloshtray.identification.model_source import load_model as load
@@ -60,6 +62,7 @@ def load_model(spec: str | os.PathLike[str], n_pendulums: int = 3) -> PendulumMo
     return load(os.fspath(spec), n_pendulums)
 
 
+@single_blas_thread
 def modes(
     container: str | os.PathLike[str] | Container,
     count: int = 30,
@@ -81,6 +84,7 @@ def modes(
     return compute_modes(container, count=count, model=kind, mesh_size=mesh_size)
 
 
+@single_blas_thread
 def plan(
     model: PendulumModel | str | os.PathLike[str],
     *,
@@ -116,6 +120,7 @@ def plan(
     )
 
 
+@single_blas_thread
 def run_episode(
     model: PendulumModel | str | os.PathLike[str],
     plan: Plan | None = None,
@@ -140,6 +145,7 @@ def run_episode(
     return run(resolved, plan, glass.rim_profile(), placement=placement, options=options)
 
 
+@single_blas_thread
 def validate(
     model: PendulumModel | str | os.PathLike[str],
     plan: Plan | None = None,
@@ -163,6 +169,7 @@ def validate(
     return validate_plan(resolved, fe_model, plan)
 
 
+@single_blas_thread
 def sweep(
     model: PendulumModel | str | os.PathLike[str],
     tray_masses: Sequence[float],
@@ -207,6 +214,7 @@ def sweep(
     return SweepResult.read(out)
 
 
+@single_blas_thread
 def replay(
     trajectory: str | os.PathLike[str],
     height: str | os.PathLike[str] | None = None,
@@ -237,6 +245,7 @@ def replay(
     return replay_traces(setup, [trace])
 
 
+@single_blas_thread
 def write_recording(
     path: str | os.PathLike[str],
     model: PendulumModel | str | os.PathLike[str],

@@ -20,7 +20,8 @@ import numpy.typing as npt
 import scipy.linalg
 from scipy.sparse import csc_matrix, csr_matrix
 from scipy.sparse.linalg import SuperLU, splu
-from threadpoolctl import threadpool_limits
+
+from sloshtray.threads import one_blas_thread
 
 ZERO_EIGENVALUE = (
     1e-9  # relative to the largest: the constant-pressure mode of an unconstrained model
@@ -51,7 +52,7 @@ class SurfaceCondensation:
         interior = np.setdiff1d(np.arange(K.shape[0]), surface)
         K = csr_matrix(K)
         # The dense blocks are small: extra BLAS threads only contend (4x slower on a busy 2-core machine).
-        with threadpool_limits(limits=1, user_api="blas"):
+        with one_blas_thread():
             K_II_lu = symmetric_lu(K[interior][:, interior], "MMD_AT_PLUS_A")
             K_SI = K[surface][:, interior].tocsr()
             schur = _schur_complement(K, interior, surface, K_II_lu)

@@ -168,19 +168,16 @@ def _run(argv: list[str], prefix: str) -> int:
             return 0
         import warnings
 
-        from threadpoolctl import threadpool_limits
-
         from sloshtray.files import published_together
         from sloshtray.sizes import memory_limit
+        from sloshtray.threads import one_blas_thread
 
         def one_line(message, category, filename, lineno, file=None, line=None) -> None:
             print(f"{prefix}: warning: {message}", file=sys.stderr)
 
-        # All dense algebra here is small (planner, condensed FE, IK): one BLAS thread is fastest,
-        # and threads fighting over two cores made a 4x4 expm 100x slower.
         with (
             warnings.catch_warnings(),
-            threadpool_limits(limits=1, user_api="blas"),
+            one_blas_thread(),
             published_together(),
             memory_limit(args.max_memory * 1e9),
         ):

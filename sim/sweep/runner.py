@@ -16,13 +16,13 @@ from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Any
 
-from threadpoolctl import threadpool_limits
 from tqdm import tqdm
 
 from sloshtray.errors import InputError
 from sloshtray.sim.sweep.grid import SweepPoint
 from sloshtray.sim.sweep.point import SweepOptions, evaluate_point
 from sloshtray.sim.sweep.store import SweepStore
+from sloshtray.threads import one_blas_thread
 
 DASK_TIMEOUT = 5  # [s] to connect to a scheduler
 
@@ -30,7 +30,7 @@ DASK_TIMEOUT = 5  # [s] to connect to a scheduler
 def _single_threaded() -> None:
     """Worker initialiser: the sweep is parallel over points, so each process uses one BLAS thread
     (threaded BLAS on the planner's small matrices is 100x slower on a loaded machine)."""
-    threadpool_limits(limits=1)
+    one_blas_thread()  # the limit holds from here on: this worker never leaves it
 
 
 def _local_worker(caller: int) -> None:
@@ -81,7 +81,7 @@ def _local_results(
     model_record: dict[str, Any], points: list[SweepPoint], options: SweepOptions, workers: int
 ) -> Iterator[dict[str, Any]]:
     if workers == 1:
-        with threadpool_limits(limits=1):
+        with one_blas_thread():
             for point in points:
                 yield evaluate_point(model_record, point, options)
         return
