@@ -7,6 +7,9 @@ computed analytically), so the fit's cut is counted, and a tolerance below the f
 refused in one sentence (also when set afterwards, as ``--tolerance`` does).
 """
 
+import os
+import subprocess
+import sys
 from dataclasses import replace
 
 import numpy as np
@@ -63,3 +66,26 @@ def test_the_fit_cutting_the_corner_is_measured_and_a_smaller_tolerance_refused(
     assert plan.summary["max_deviation_mm"] == pytest.approx(exact * 1e3, abs=1e-6)
     from_fit = polyline_distance(container, curve[::20]).max()  # the measure before
     assert exact > from_fit + 1e-4  # the fit's cut adds to the container's own
+
+
+def test_the_fit_has_the_same_bits_on_any_blas_thread_count():
+    """The fit of 3001 samples in two processes, OpenBLAS on one thread and on two: the same
+    coefficients to the bit (a dense normal-equation product split its sums by thread)."""
+    script = (
+        "import hashlib, numpy as np\n"
+        "from sloshtray.control.task.path import fitted_to_samples\n"
+        "u = np.linspace(0.0, 1.0, 3001)\n"
+        "xyz = np.column_stack([0.2 * u, 0.05 * np.sin(6 * u), 0.02 * u * u])\n"
+        "print(hashlib.sha256(fitted_to_samples(xyz).spline.c.tobytes()).hexdigest())\n"
+    )
+    bits = {
+        subprocess.run(
+            [sys.executable, "-c", script],
+            env={**os.environ, "OPENBLAS_NUM_THREADS": threads},
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+        for threads in ("1", "2")
+    }
+    assert len(bits) == 1

@@ -23,6 +23,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.interpolate import BSpline, make_interp_spline
+from scipy.sparse import diags
 from scipy.spatial import cKDTree
 
 from sloshtray.errors import InputError
@@ -139,14 +140,16 @@ def fitted_to_samples(samples: np.ndarray) -> GeometricPath:
     nodes = _chord_nodes(samples)
     segments = min(MAX_SEGMENTS, (samples.shape[0] - 1) // (DEGREE + 1))
     knots = np.concatenate([np.zeros(DEGREE), np.linspace(0.0, 1.0, segments + 1), np.ones(DEGREE)])
-    basis = BSpline.design_matrix(nodes, knots, DEGREE).toarray()
+    # sparse (10 per row): its sums run in one fixed order, the same bits on any BLAS thread count
+    basis = BSpline.design_matrix(nodes, knots, DEGREE)
     weights = np.ones(samples.shape[0])
     weights[[0, -1]] = _END_WEIGHT
-    normal = basis.T @ (weights[:, None] * basis)
+    weighted = basis.T @ diags(weights)
+    normal = (weighted @ basis).toarray()
     differences = np.diff(np.eye(basis.shape[1]), _PENALTY_ORDER, axis=0)
     penalty = differences.T @ differences
     penalty *= SMOOTHING * np.trace(normal) / np.trace(penalty)
-    coefficients = np.linalg.solve(normal + penalty, basis.T @ (weights[:, None] * samples))
+    coefficients = np.linalg.solve(normal + penalty, weighted @ samples)
     spline = BSpline(knots, coefficients, DEGREE)
     ends = spline(np.array([0.0, 1.0]))
     path = GeometricPath(spline, ends, np.array([0.0, 1.0]))
