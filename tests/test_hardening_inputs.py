@@ -281,3 +281,22 @@ def test_a_glass_a_direction_and_frequencies_of_1e308(tmp_path, capsys):
     # Its norm overflowed, and the planner was given the direction (0, 0).
     placement = TaskPlacement.from_options(direction=(1e308, 0.0))
     assert placement.direction.tolist() == [1.0, 0.0, 0.0]
+
+
+@pytest.mark.parametrize(
+    ("fields", "named"),
+    [  # an OverflowError, a gmsh exception, 'mesh_size ... not None', a hang (g = 1e308)
+        ('kind = "box"\nsize = [1e308, 0.06]\nheight = 0.08', "1e+308 x 0.06 x 0.05 m"),
+        ('kind = "box"\nsize = [1e-308, 0.06]\nheight = 0.08', "within 0.0001..100 m"),
+        ('kind = "axisymmetric"\nprofile = [[0, 0], [1e308, 0], [1e308, 1e308]]', "inf x inf"),
+        ('kind = "axisymmetric"\nprofile = [[0, 0], [0.04, 0], [0.04, 0.08]]\ng = 1e308', "g must"),
+        (
+            'kind = "axisymmetric"\nprofile = [[0, 0], [0.04, 0], [0.04, 0.08]]\ndensity = 1e308',
+            "density must be at most 100000 kg/m³",
+        ),
+    ],
+)
+def test_a_container_of_absurd_size_gravity_or_density_is_refused(tmp_path, capsys, fields, named):
+    toml = tmp_path / "c.toml"
+    toml.write_text(f'name = "c"\n{fields}\nfill_height = 0.05\n')
+    _refused(["modes", str(toml), "--count", "1"], capsys, named)

@@ -20,7 +20,11 @@ from sloshtray.errors import InputError
 from sloshtray.identification.geometry.container_toml import container_fields
 from sloshtray.identification.geometry.profile import Profile
 from sloshtray.identification.geometry.surface_mesh import SurfaceMesh
+from sloshtray.identification.model_schema import LENGTH_LIMIT
 from sloshtray.resources import asset_path
+
+MIN_EXTENT = 1e-4
+"""[m] The smallest extent of a liquid (0.1 mm; gmsh fails on geometry far below its tolerance)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -154,18 +158,32 @@ def preset_names() -> list[str]:
     return sorted(p.stem for p in asset_path("containers").glob("*.toml"))
 
 
+def _sized(container: Container) -> Container:
+    """The container, if its liquid's extents (free surface, depth) lie within MIN_EXTENT and the
+    model JSON's LENGTH_LIMIT: 1e308 overflowed the mesh estimate, 1e-300 failed in gmsh."""
+    extents = (*container.free_surface_size, container.fill_height)
+    if not all(MIN_EXTENT <= e <= LENGTH_LIMIT for e in extents):
+        raise InputError(
+            f"container {container.name!r} holds liquid {' x '.join(f'{e:g}' for e in extents)} m "
+            f"(free surface x depth); each must lie within {MIN_EXTENT:g}..{LENGTH_LIMIT:g} m"
+        )
+    return container
+
+
 def load_container(spec: str | Path) -> Container:
     """The container of a preset name (``martini``, ``cylinder``, ...) or of a TOML file path."""
     path = Path(spec)
     looks_like_path = isinstance(spec, Path) or path.suffix != "" or len(path.parts) > 1
     if not looks_like_path and str(spec) in preset_names():
-        return Container(
-            **container_fields(asset_path("containers", f"{spec}.toml")), source=str(spec)
+        return _sized(
+            Container(
+                **container_fields(asset_path("containers", f"{spec}.toml")), source=str(spec)
+            )
         )
     if path.is_dir():
         raise InputError(f"container {str(spec)!r} is a folder, not a container TOML file")
     if path.is_file():
-        return Container(**container_fields(path), source=str(spec))
+        return _sized(Container(**container_fields(path), source=str(spec)))
     if looks_like_path:
         raise InputError(f"container file {str(spec)!r} does not exist")
     raise InputError(

@@ -23,6 +23,7 @@ from sloshtray.identification.geometry.surface_cut import (
     volume_and_moment_below,
 )
 from sloshtray.identification.geometry.surface_mesh import SurfaceMesh, read_triangles
+from sloshtray.identification.model_schema import DENSITY_LIMIT, GRAVITY_LIMIT
 from sloshtray.identification.pendulum_model import DEFAULT_DENSITY, DEFAULT_GRAVITY
 
 MAX_PROFILE_POINTS = 1000
@@ -59,8 +60,8 @@ def container_fields(path: Path) -> dict[str, Any]:
     fields: dict[str, Any] = {
         "name": name,
         "kind": kind,
-        "density": _positive(data, "density", "kg/m³", DEFAULT_DENSITY),
-        "g": _positive(data, "g", "m/s²", DEFAULT_GRAVITY),
+        "density": _positive(data, "density", "kg/m³", DEFAULT_DENSITY, DENSITY_LIMIT),
+        "g": _positive(data, "g", "m/s²", DEFAULT_GRAVITY, GRAVITY_LIMIT),  # 1e308 hung
         "mesh_size": _positive(data, "mesh_size", "m", None),
     }
     digest = hashlib.sha256(raw)
@@ -166,12 +167,16 @@ def _fill_height(data: dict[str, Any], rim: float, volume: Any) -> float:
     return float(brentq(lambda h: volume(h) - value, 0.0, rim, xtol=1e-15, rtol=1e-15))
 
 
-def _positive(data: dict[str, Any], key: str, unit: str, default: float | None) -> float | None:
+def _positive(
+    data: dict[str, Any], key: str, unit: str, default: float | None, limit: float = math.inf
+) -> float | None:
     if key not in data:
         return default
     value = data[key]
     if not _is_number(value) or not math.isfinite(value) or value <= 0:
         raise InputError(f"{key} must be a positive number in {unit}, not {value!r}")
+    if value > limit:  # the model JSON's own bound
+        raise InputError(f"{key} must be at most {limit:g} {unit}, not {value!r}")
     return float(value)
 
 
