@@ -60,6 +60,20 @@ def test_a_tenth_of_a_millimetre_mesh_is_refused_before_meshing(capsys):
     _refused(["modes", "cylinder", "--mesh-size", "1e308"], capsys, "1e+308 m", "(0.08 m)")
 
 
+def test_an_fe_transient_of_1e11_steps_a_period_is_refused_by_its_estimate(tmp_path, capsys):
+    record = tmp_path / "v.json"  # it ran out of memory part way: a sentence naming no field
+    validate = [
+        "validate",
+        "cylinder49",
+        "--steps-per-period",
+        "100000000000",
+        "--json",
+        str(record),
+    ]
+    _refused(validate, capsys, "An FE transient of 1.7e+12 steps", "GB")
+    assert not record.exists()
+
+
 def test_a_task_of_1e308_seconds_is_refused_by_its_size_without_an_impossible_hint(
     model_file, tmp_path, capsys
 ):

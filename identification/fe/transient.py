@@ -37,6 +37,7 @@ from sloshtray.identification.fe.hht_integrator import HHTIntegrator, time_step
 from sloshtray.identification.fe.model import FEModel
 from sloshtray.identification.fe.sloshing_modes import model_modes
 from sloshtray.identification.fe.sparse_modes import SERIES_REACH
+from sloshtray.sizes import check_memory
 
 DEFAULT_MODES_OF_INTEREST = 3
 RELEVANT_PARTICIPATION = 1e-4  # relative to the largest participation factor
@@ -201,12 +202,17 @@ def simulate_fe_transient(
         raise InputError(f"end_time {end_time!r} s lies before the end of the motion {t[-1]!r} s.")
     omega_max = highest_mode_of_interest(model) if highest_mode is None else float(highest_mode)
     dt_max = time_step(omega_max, steps_per_period)
-    steps = int(np.ceil((end_time - t[0]) / dt_max))
+    points = model.wall_points if points is None else np.atleast_2d(np.asarray(points, float))
+    samples = np.ceil((end_time - t[0]) / dt_max) + 1  # the grid, its inputs and outputs: 8 B each
+    check_memory(
+        f"An FE transient of {samples:.3g} steps ({steps_per_period} a period of its highest mode)",
+        samples * 8 * (4 + 2 * points.shape[0]),
+    )  # 1e11 steps a period ran out of memory part way
+    steps = int(samples) - 1
     dt = (end_time - t[0]) / steps
     grid = t[0] + dt * np.arange(steps + 1)
     rho, g = model.density, model.g
     inputs = rho * np.column_stack([_resample(t, xdd_P, grid), _resample(t, phidd, grid)])
-    points = model.wall_points if points is None else np.atleast_2d(np.asarray(points, float))
     snapshot_xy, snapshot_map = snapshot_operator(model)
     loads = np.column_stack([model.sway_load, model.pitch_load(pivot_height)])
     functionals = sp.vstack(
