@@ -34,7 +34,7 @@ def add_plan_arguments(
         "--method", choices=METHODS, default=d.METHOD, help=f"planning method ({d.METHOD})"
     )
     parser.add_argument(
-        "--distance", type=float, default=d.DISTANCE, help=f"move length [m] ({d.DISTANCE:g})"
+        "--distance", type=float, default=None, help=f"move length [m] ({d.DISTANCE:g})"
     )
     timing = parser.add_mutually_exclusive_group() if fastest_help else parser
     timing.add_argument(
@@ -86,11 +86,16 @@ def move_duration(args: argparse.Namespace) -> float:
     return defaults.DURATION if args.duration is None else args.duration
 
 
+def move_distance(args: argparse.Namespace) -> float:
+    """--distance as given, else the default (None: not given, which a task requires)."""
+    return defaults.DISTANCE if args.distance is None else args.distance
+
+
 def plan_options(args: argparse.Namespace) -> dict[str, Any]:
     """The plan options of ``args`` as keyword arguments of :func:`plan_maneuver`."""
     return {
         "method": args.method,
-        "distance": args.distance,
+        "distance": move_distance(args),
         "duration": move_duration(args),
         "tray_mass": args.tray_mass,
         "pivot_height": args.pivot_height,

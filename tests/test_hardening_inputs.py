@@ -204,6 +204,8 @@ def test_task_lists_take_a_negative_first_value_and_refuse_what_numbers_refuse(
     path.write_text(json.dumps(record))
     plan = ["plan", str(path), "--start", "0,0.3,0.25", "--duration", "2"]
     _refused([*plan, "--goal", "1_6,0.3,0.25"], capsys, "--goal", "'1_6'")
+    # planned the task and ignored the distance, exit 0
+    _refused([*plan, "--goal", "0,0.4,0.25", "--distance", "0.3"], capsys, "--distance 0.3")
     _refused([*plan, "--goal", "1e308,0.3,0.25"], capsys, "'goal'", "±1000 m", "1e+308")
     csv = tmp_path / "p.csv"
     csv.write_text("t,x,y,z\n0,0,0,0\n1,1e308,0,0\n2,0.2,0.05,0\n")

@@ -62,6 +62,11 @@ def task_from_arguments(args: argparse.Namespace) -> Task | None:
     for name in ("goal", "via", "yaw", "path", "tolerance", "ramp"):
         if getattr(args, name) is not None:
             fields[name] = getattr(args, name)
+    tasked = args.task is not None or bool(fields.keys() - {"tolerance", "ramp"})
+    if tasked and getattr(args, "distance", None) is not None:  # it was ignored
+        raise InputError(
+            f"--distance {args.distance:g} is the straight line's; a task's path sets its length."
+        )
     if args.task is not None:
         if fields.keys() - {"tolerance", "ramp"} or getattr(args, "start", None) is not None:
             raise InputError(

@@ -20,6 +20,7 @@ from sloshtray.arguments import float_list, positive_float
 from sloshtray.control.plan_options import (
     add_fastest_limits,
     add_plan_arguments,
+    move_distance,
     plan_from_arguments,
 )
 from sloshtray.control.task import task_options
@@ -182,7 +183,9 @@ def prepare_task(
             duration = plan.summary["duration"]
             print(f"fastest {args.method} task: {duration:.4g} s, bounded by {bound.describe()}")
         return model, container, None, plan
-    placement = TaskPlacement.from_options(args.start, args.direction, args.distance, robot=robot)
+    placement = TaskPlacement.from_options(
+        args.start, args.direction, move_distance(args), robot=robot
+    )
     plan = plan_from_arguments(
         model,
         args,

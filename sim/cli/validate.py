@@ -11,7 +11,7 @@ import argparse
 import sys
 
 from sloshtray import defaults
-from sloshtray.control.plan_options import add_plan_arguments, plan_from_arguments
+from sloshtray.control.plan_options import add_plan_arguments, move_distance, plan_from_arguments
 from sloshtray.defaults import HHT_ALPHA, MODEL_KINDS, STEPS_PER_PERIOD
 from sloshtray.files import check_outputs, check_plot_path, write_json
 
@@ -89,7 +89,7 @@ def run(args: argparse.Namespace) -> int:
         value = record[key]
         text = "n/a (the model has no elevation output)" if value is None else f"{value:.4g} {unit}"
         print(f"{label:<30} {text}")
-    title = f"{container.name}: {args.method}, {args.distance:g} m in {plan.duration:g} s"
+    title = f"{container.name}: {args.method}, {move_distance(args):g} m in {plan.duration:g} s"
     if args.json:
         write_json(args.json, record, schema="sloshtray.validation/1")
     if args.plot:
