@@ -206,6 +206,7 @@ def test_task_lists_take_a_negative_first_value_and_refuse_what_numbers_refuse(
     _refused([*plan, "--goal", "1_6,0.3,0.25"], capsys, "--goal", "'1_6'")
     # planned the task and ignored the distance, exit 0
     _refused([*plan, "--goal", "0,0.4,0.25", "--distance", "0.3"], capsys, "--distance 0.3")
+    _refused(["plan", str(path), "--tolerance", "0.01"], capsys, "--tolerance is a task's")
     _refused([*plan, "--goal", "1e308,0.3,0.25"], capsys, "'goal'", "±1000 m", "1e+308")
     csv = tmp_path / "p.csv"
     csv.write_text("t,x,y,z\n0,0,0,0\n1,1e308,0,0\n2,0.2,0.05,0\n")

@@ -123,11 +123,11 @@ def test_a_replay_never_prints_nan_and_exits_0(tmp_path, capsys):
     # It printed 'peak predicted nan mm' and exited 0 (no --json to refuse the NaN).
     assert main(["replay", str(trajectory), "--tracked-point-height", "1e308"]) == 2
     assert "--tracked-point-height must lie within ±1000 m" in _one_sentence(capsys)
-    height = tmp_path / f"{stem}_height.csv"  # finite, absurd: the comparison overflows to NaN
+    height = tmp_path / f"{stem}_height.csv"  # finite, absurd: the comparison overflowed to NaN
     height.write_text("t_s,height_mm\n0,1e308\n1,1e308\n2,-1e308\n")
     assert main(["replay", str(trajectory), "--height", str(height)]) == 2
     captured = capsys.readouterr()
-    assert captured.out == "" and "is not a finite number, so there is no result" in captured.err
+    assert captured.out == "" and "line 2: the height 1e+308 mm lies beyond" in captured.err
 
 
 def test_outputs_published_together_appear_only_when_the_block_succeeds(tmp_path):

@@ -92,8 +92,11 @@ def task_from_arguments(args: argparse.Namespace) -> Task | None:
             return replace(task, duration=float(args.duration), fastest=False)
         return task
     if not fields.keys() - {"tolerance", "ramp"}:
-        if "ramp" in fields:
-            raise InputError("--ramp times a task; give --task FILE or --goal (or --path) with it.")
+        for option in ("ramp", "tolerance"):  # the line would ignore them
+            if option in fields:
+                raise InputError(
+                    f"--{option} is a task's; give --task FILE or --goal (or --path) with it."
+                )
         return None
     if args.start is not None:
         fields["start"] = args.start

@@ -141,7 +141,14 @@ def read_trajectory(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarra
 
 def read_height(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     """t (H,) [s] and the measured height (H,) [m] of a ``*_height.csv`` file (stored in mm)."""
-    table, _ = _read_table(Path(path), HEIGHT_HEADER)
+    table, line_numbers = _read_table(Path(path), HEIGHT_HEADER)
+    far = np.abs(table[:, 1]) * 1e-3 > MAX_LENGTH  # 1e308 mm overflowed the comparison to NaN
+    if np.any(far):
+        row = int(np.argmax(far))
+        raise InputError(
+            f"{path}, line {line_numbers[row]}: the height {table[row, 1]:g} mm lies beyond "
+            f"±{MAX_LENGTH:g} m."
+        )
     return table[:, 0], table[:, 1] * 1e-3
 
 
