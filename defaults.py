@@ -20,6 +20,7 @@ VALIDATE_SAMPLE_RATE = 1000.0  # [Hz]
 PHYSICS_RATE = 1000.0  # [Hz] MuJoCo step rate
 MAX_PITCH = 0.35  # [rad] --fastest limit
 MAX_ACCELERATION = 5.0  # [m/s^2] --fastest limit
+MAX_RESIDUAL = 0.05  # [mm] --fastest limit: the linear check's residual wall elevation
 RESIDUAL_PERIODS = 3  # the residual window: this many first-mode periods after the move
 WALL_THICKNESS = 0.002  # [m] the simulated glass's wall
 MAX_LENGTH = 1e3

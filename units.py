@@ -64,6 +64,8 @@ FIELD_UNITS: dict[str, str | list[str] | dict[str, str]] = {
         "pitch": "rad",
         "acceleration": "m/s^2",
         "deviation": "mm",
+        "pendulum angle": "rad",
+        "residual elevation": "mm",
         "speed of *": "rad/s",
         "torque of *": "N m",
     },

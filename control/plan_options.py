@@ -11,6 +11,7 @@ import argparse
 from typing import TYPE_CHECKING, Any
 
 from sloshtray import defaults
+from sloshtray.arguments import positive_float
 from sloshtray.defaults import METHODS
 
 if TYPE_CHECKING:  # light on purpose: every planning command's parser declares these options
@@ -66,7 +67,8 @@ def add_plan_arguments(
 
 
 def add_fastest_limits(parser: argparse.ArgumentParser, applies_to: str = "--fastest") -> None:
-    """--max-pitch and --max-acceleration: the limits of the fastest duration (``applies_to``)."""
+    """--max-pitch, --max-acceleration and --max-residual: the limits of the fastest duration
+    (``applies_to``)."""
     parser.add_argument(
         "--max-pitch",
         type=float,
@@ -78,6 +80,13 @@ def add_fastest_limits(parser: argparse.ArgumentParser, applies_to: str = "--fas
         type=float,
         default=defaults.MAX_ACCELERATION,
         help=f"limit for {applies_to} [m/s^2] ({defaults.MAX_ACCELERATION:g})",
+    )
+    parser.add_argument(
+        "--max-residual",
+        type=positive_float,
+        default=defaults.MAX_RESIDUAL,
+        help=f"limit for {applies_to}: the linear check's residual wall elevation [mm] "
+        f"({defaults.MAX_RESIDUAL:g}; --max-pitch also bounds the peak pendulum angle)",
     )
 
 

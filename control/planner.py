@@ -347,11 +347,13 @@ def fastest_duration(
     control_modes: int = CONTROL_MODES,
     direction: npt.ArrayLike = (1.0, 0.0),
     sample_rate: float = SAMPLE_RATE,
+    hold: float = 0.0,
 ) -> float:
     """The shortest duration [s] (within ``tolerance``) whose plan respects the limits, by bisection.
 
     Limits: peak pitch |φ| ≤ ``max_pitch`` [rad], peak container-origin acceleration ≤
-    ``max_acceleration`` [m/s^2], and ``feasible(plan)`` (e.g. the robot's joint limits).
+    ``max_acceleration`` [m/s^2], and ``feasible(plan)`` (e.g. the robot's joint limits, the
+    residual slosh: the plans are held ``hold`` [s] after the move).
     """
     if max_pitch is None and max_acceleration is None and feasible is None:
         raise InputError(
@@ -369,7 +371,7 @@ def fastest_duration(
     def ok(duration: float) -> bool:
         try:
             plan = _plan_from_design(
-                model, plan_design, distance, duration, unit, sample_rate, 0.0, tray_mass
+                model, plan_design, distance, duration, unit, sample_rate, hold, tray_mass
             )
         except InputError:  # e.g. shorter than the ZV/ZVD shaper
             return False

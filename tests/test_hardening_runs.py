@@ -5,7 +5,6 @@ import os
 import resource
 
 import pytest
-from units_check import assert_units_declared
 
 from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.model_json import model_to_dict, write_model
@@ -85,14 +84,15 @@ def test_failed_points_keep_their_rows_and_set_the_exit_status(model_file, tmp_p
 
 
 def test_an_episode_that_cannot_follow_its_plan_fails_in_its_exit_status(tmp_path, capsys):
-    """The issue's case: a 1 m glass wall saturates the joints and leaves the path by ~0.4 m."""
+    """The issue's case: a 1 m glass wall saturates the joints, and MuJoCo's run goes unstable at
+    0.668 s ("Nan, Inf or huge value in QACC"; it then reset the state and went on, and the figures
+    of that run were reported with exit 3): one sentence, exit 2, no file."""
     record = tmp_path / "e.json"
     options = ["--wall-thickness", "1", "--distance", "0.1", "--duration", "0.6", "--hold", "1.3"]
-    assert main(["episode", "martini", *options, "--json", str(record)]) == 3
+    assert main(["episode", "martini", *options, "--json", str(record)]) == 2
     err = capsys.readouterr().err
-    assert "the joint torques saturate" in err and "exceeds --max-tracking-error 1 mm" in err
-    assert record.exists()  # the figures are kept for inspection; the status says they failed
-    assert_units_declared(record)  # the episode JSON states the unit of each of its numbers
+    assert err.count("\n") == 1 and "The MuJoCo simulation went unstable at t = 0.668 s" in err
+    assert not record.exists()
 
 
 def test_a_sweep_file_that_is_not_text_or_stops_growing_is_named_and_resumed_whole(

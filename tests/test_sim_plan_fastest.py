@@ -111,10 +111,9 @@ def test_a_payload_beyond_the_torque_limits_is_refused_naming_the_joint(martini)
 
 def test_plan_fastest_prints_the_bounding_joint(tmp_path, capsys, fastest):
     summary = tmp_path / "plan.json"
-    assert (
-        cli.main(["plan", "martini", "--fastest", "--method", "upright", "--json", str(summary)])
-        == 0
-    )
+    argv = ["plan", "martini", "--fastest", "--method", "upright", "--json", str(summary)]
+    slosh = ["--max-pitch", "1.5", "--max-residual", "1000"]  # upright: else its slosh binds
+    assert cli.main([*argv, *slosh]) == 0
     out = capsys.readouterr().out
     assert "fastest upright       bounded by speed of shoulder_pan_joint" in out
     assert "(1.000 of its limit 3.142)" in out
@@ -128,13 +127,20 @@ def test_no_robot_limits_keeps_the_plan_only_fastest(martini, tmp_path, capsys, 
     model, _ = martini
     summary = tmp_path / "plan.json"
     argv = ["plan", "martini", "--fastest", "--method", "upright", "--json", str(summary)]
-    assert cli.main([*argv, "--no-robot-limits"]) == 0
+    slosh = ["--max-pitch", "1.5", "--max-residual", "1000"]  # upright's pitch is 0: its slosh only
+    assert cli.main([*argv, "--no-robot-limits", *slosh]) == 0
     assert "bounded by acceleration" in capsys.readouterr().out
     record = json.loads(summary.read_text())
     plan_only = fastest_duration(
         model, DISTANCE, method="upright", max_pitch=0.35, max_acceleration=5.0
     )
     assert record["duration"] == plan_only < fastest["upright"]
+    # within the default limits upright's fastest is 2.69 s, bounded by 0.05 mm of residual
+    # elevation (at 1.09 s: 39 mm, and pendulum 1 swings to 1.23 rad, beyond the linear model)
+    assert cli.main([*argv, "--no-robot-limits"]) == 0
+    assert "bounded by residual elevation" in capsys.readouterr().out
+    record = json.loads(summary.read_text())
+    assert record["residual_elevation_mm"] <= 0.05 and record["duration"] > 2 * plan_only
 
 
 def test_a_model_without_its_glass_needs_no_robot_limits(tmp_path, capsys):

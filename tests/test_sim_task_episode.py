@@ -112,16 +112,18 @@ def test_bad_task_episodes_exit_2_without_files(tmp_path, capsys, extra, words):
 
 
 def test_the_episode_of_a_fastest_task_runs_at_the_duration_that_meets_its_limit(tmp_path, capsys):
-    # 4 cm sideways, fastest within a 0.1 rad tilt (the bound: the arm's limits are far off). The
-    # glass MuJoCo carried tilts to that limit: the episode ran the search's fastest plan.
+    # 4 cm sideways, fastest within 0.1 rad (the bound: the third pendulum's peak angle, the tilt
+    # stays at 0.07 rad and the arm's limits are far off). The glass MuJoCo carried swings to that
+    # limit: the episode ran the search's fastest plan.
     task, record = tmp_path / "fast.toml", tmp_path / "fast.json"
     task.write_text("start = [0.30, -0.02, 0.20]\ngoal = [0.30, 0.02, 0.20]\nfastest = true\n")
     args = ["episode", "martini", "--task", str(task), "--max-pitch", "0.1", "--json", str(record)]
     args += ["--sample-rate", "250", "--physics-rate", "500"]  # the search judged at 250 Hz
     assert main(args) == 0
     result = json.loads(record.read_text())
-    assert result["fastest_bound"]["name"] == "pitch"
+    assert result["fastest_bound"]["name"] == "pendulum angle"
     assert result["fastest_bound"]["value"] == pytest.approx(0.1, rel=3e-3)
-    assert result["max_pitch"] == pytest.approx(0.1, rel=5e-3)  # MuJoCo's glass body
+    assert max(result["peak_rad"]) == pytest.approx(0.1, rel=1e-2)  # MuJoCo's pendulums
+    assert result["max_pitch"] < 0.1
     assert result["max_joint_speed_ratio"] < 1 and result["max_torque_ratio"] < 1
     assert f"fastest tray task: {result['duration']:.4g} s" in capsys.readouterr().out

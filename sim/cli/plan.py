@@ -126,7 +126,7 @@ def _print_table(plans: list[Plan]) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Plan (all methods with --compare), print, then write the requested files."""
-    from sloshtray.control.plan_limits import fastest_plan
+    from sloshtray.control.plan_limits import fastest_plan, warn_beyond_linear
     from sloshtray.control.planner import plan_maneuver
     from sloshtray.identification.model_source import load_model
 
@@ -154,6 +154,7 @@ def run(args: argparse.Namespace) -> int:
                 method,
                 max_pitch=args.max_pitch,
                 max_acceleration=args.max_acceleration,
+                max_residual=args.max_residual,
                 sample_rate=args.sample_rate,
                 check=check,
                 **options,
@@ -166,6 +167,8 @@ def run(args: argparse.Namespace) -> int:
             plan = replace(plan, summary=replace(plan.summary, fastest_bound=asdict(bound)))
         plans.append(plan)
     main = plans[methods.index(args.method)]
+    if not args.fastest:
+        warn_beyond_linear(main.summary.peak_rad, args.max_pitch)
     if args.compare:
         _print_table(plans)
     else:

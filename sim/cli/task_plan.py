@@ -13,6 +13,7 @@ import argparse
 from dataclasses import asdict
 from typing import TYPE_CHECKING
 
+from sloshtray.control.plan_limits import LimitUse, warn_beyond_linear
 from sloshtray.control.task.fastest import fastest_task
 from sloshtray.control.task.spatial_plan import SpatialPlan, plan_task
 from sloshtray.control.task.task import Task
@@ -21,7 +22,6 @@ from sloshtray.files import write_json
 from sloshtray.identification.pendulum_model import PendulumModel
 
 if TYPE_CHECKING:
-    from sloshtray.control.plan_limits import LimitUse
     from sloshtray.sim.robot.description import RobotDescription
 
 
@@ -86,6 +86,7 @@ def fastest_task_duration(
         method=args.method,
         max_pitch=args.max_pitch,
         max_acceleration=args.max_acceleration,
+        max_residual=args.max_residual,
         check=check,
         limit_uses=None if check is None else check.limit_uses,
         sample_rate=args.sample_rate if check is None else check.sample_rate,
@@ -121,6 +122,8 @@ def plan_requested_task(
     )
     if bound is not None:
         plan.summary["fastest_bound"] = asdict(bound)
+    else:
+        warn_beyond_linear(plan.summary["peak_rad"], args.max_pitch)
     return plan, bound
 
 

@@ -6,15 +6,19 @@ pendulums are at rest; :func:`simulate` steps the open-loop servo references thr
 
 MuJoCo holds a step's control over the whole step; :func:`reference_times` says at which instants
 of the step each part of the servo reference is sampled so that the integrator follows it to second
-order in the step h.
+order in the step h. A run that goes unstable (MuJoCo's "Nan, Inf or huge value in QACC": it
+then resets the state and goes on) is refused in one sentence (:func:`check_stable`).
 """
 
 from __future__ import annotations
+
+import logging
 
 import mujoco
 import numpy as np
 from mujoco import rollout
 
+from sloshtray.errors import SloshtrayError
 from sloshtray.rotations import matrices_from_wxyz, wxyz_from_matrix
 from sloshtray.sim.episode.contacts import touching
 from sloshtray.sim.episode.glass_part import damping_coefficients
@@ -108,13 +112,20 @@ def simulate(
     initial = np.empty(mujoco.mj_stateSize(m, state_spec))
     mujoco.mj_getState(m, d, initial, state_spec)
     m.opt.integrator = integrator
+    warnings = _Warnings()
+    mujoco_log = logging.getLogger("absl")  # MuJoCo's warnings: in the refusal, not printed
+    mujoco_log.addFilter(warnings)
     try:
         with rollout.Rollout(nthread=0) as runner:
             states, sensordata = runner.rollout(m, d, initial, control[None])
     finally:
         m.opt.integrator = own
+        mujoco_log.removeFilter(warnings)
     # state[k] is the state after step k; sensordata[k] was computed from the state before it.
     states = np.vstack([initial[None], states[0, :-1]])
+    check_stable(states, t, m.opt.timestep, warnings.messages)
+    for message in warnings.messages:  # a stable run's warnings are printed as before
+        mujoco_log.warning(message)
     sensordata = sensordata[0]
     qpos, qvel = states[:, 1 : 1 + m.nq], states[:, 1 + m.nq : 1 + m.nq + m.nv]
 
@@ -161,6 +172,32 @@ def simulate(
     every = max(1, round(1.0 / (pose_rate * m.opt.timestep))) if pose_rate > 0 else 0
     bodies = _body_poses(m, t[::every], qpos[::every]) if every else None
     return traces, bodies, float((np.abs(torques).max(axis=0) / force_limit).max())
+
+
+class _Warnings(logging.Filter):
+    """Keeps the messages of a logger's records and drops the records."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.messages: list[str] = []
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        self.messages.append(record.getMessage())
+        return False
+
+
+def check_stable(states: np.ndarray, t: np.ndarray, timestep: float, warnings: list[str]) -> None:
+    """SloshtrayError when a state (T, S) (time first) is not finite or its time is not t (T,)
+    [s]: MuJoCo reset an unstable run (its ``warnings`` say why)."""
+    bad = ~np.isfinite(states).all(axis=1) | (np.abs(states[:, 0] - t) > 0.5 * timestep)
+    if bad.any():
+        why = warnings[0].split(". ")[0] if warnings else "a state not finite"
+        step = max(int(np.argmax(bad)) - 1, 0)  # the step that left the bad state
+        raise SloshtrayError(
+            f"The MuJoCo simulation went unstable at t = {t[step]:.4g} s ({why}): "
+            "the arm cannot follow this plan with this payload; choose a longer duration or a lighter "
+            "glass."
+        )
 
 
 def _torques_at_reference(sensed: np.ndarray, offset: np.ndarray, limit: np.ndarray) -> np.ndarray:
