@@ -7,8 +7,7 @@ with parallel efficiency above 80 %. Goal (issue 15): --sim ≥ 8 points/s per w
 stages (plan, the episode's stages, and what the sweep adds around them: the row, the model record),
 and the points are also timed, for the ratios in one run, on the path before the sweep's own savings
 (``before``: every episode simulates the whole residual window with all its checks, every point
-designs its tray) and on the old path (issue 15's baseline: mink at every sample, the episode setup
-and the IK start composed afresh for every point, on top of ``before``).
+designs its tray).
 """
 
 import os
@@ -20,10 +19,7 @@ from threadpoolctl import threadpool_limits
 
 from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.model_json import model_to_dict
-from sloshtray.sim.episode import run
 from sloshtray.sim.episode.run import EpisodeOptions
-from sloshtray.sim.episode.setup_cache import clear_setups
-from sloshtray.sim.robot.ik_tracker import track_tool_trajectory
 from sloshtray.sim.sweep import point as sweep_point
 from sloshtray.sim.sweep.grid import sweep_points
 from sloshtray.sim.sweep.point import SweepOptions, evaluate_point, open_sweep_store
@@ -56,7 +52,7 @@ def _whole_episode(**options) -> EpisodeOptions:
 
 
 def sim_points_in_process(path: str) -> tuple[float, dict[str, float]]:
-    """--sim points per second in this process on ``path`` (``new``, ``before``, ``old``: see the
+    """--sim points per second in this process on ``path`` (``new`` or ``before``: see the
     module docstring), and the mean seconds per point of each stage (``other``: the sweep's own work
     around plan and episode)."""
     record = _record()
@@ -64,10 +60,9 @@ def sim_points_in_process(path: str) -> tuple[float, dict[str, float]]:
     options = SweepOptions(sim=True)
     evaluate_point(record, points[0], options)  # warm-up: the setup of this glass
     stages = dict.fromkeys(STAGES, 0.0)
-    planner, episode, tracker, episode_options = (
+    planner, episode, episode_options = (
         sweep_point.plan_maneuver,
         sweep_point.run_episode,
-        run.track_with_spline,
         sweep_point.EpisodeOptions,
     )
 
@@ -86,20 +81,16 @@ def sim_points_in_process(path: str) -> tuple[float, dict[str, float]]:
     sweep_point.plan_maneuver, sweep_point.run_episode = timed_plan, timed_episode
     if path != "new":
         sweep_point.EpisodeOptions = _whole_episode
-    if path == "old":
-        run.track_with_spline = track_tool_trajectory
     try:
         start = time.perf_counter()
         for point in points:
             if path != "new":
                 sweep_point._design.cache_clear()
-            if path == "old":
-                clear_setups()
             evaluate_point(record, point, options)
         wall = time.perf_counter() - start
     finally:
         sweep_point.plan_maneuver, sweep_point.run_episode = planner, episode
-        run.track_with_spline, sweep_point.EpisodeOptions = tracker, episode_options
+        sweep_point.EpisodeOptions = episode_options
     per_point = {stage: seconds / len(points) for stage, seconds in stages.items()}
     per_point["other"] = wall / len(points) - sum(per_point.values())
     return len(points) / wall, per_point
@@ -125,11 +116,11 @@ def main() -> None:
             f"{count} points: {count / two:.1f} s on 2 workers)"
         )
     with threadpool_limits(limits=1):
-        runs = {path: sim_points_in_process(path) for path in ("new", "before", "old")}
-    (new, _), (before, _), (old, _) = runs.values()
+        runs = {path: sim_points_in_process(path) for path in ("new", "before")}
+    (new, _), (before, _) = runs.values()
     print(
         f"    --sim in process: {new:.2f} points/s, before the sweep's savings {before:.2f} "
-        f"(x{new / before:.2f}), old path {old:.2f} (x{new / old:.1f})"
+        f"(x{new / before:.2f})"
     )
     for label, (_, stages) in runs.items():
         print(
