@@ -74,7 +74,7 @@ def residual_convergence() -> None:
     for steps in (128, STEPS_PER_PERIOD, 2 * STEPS_PER_PERIOD):
         start = time.perf_counter()
         metrics = validate_plan(model, fe_model, plan, steps_per_period=steps).metrics
-        residual[steps] = metrics["residual_elevation_mm"]
+        residual[steps] = metrics.residual_elevation_mm
         print(
             f"{fe_model.kind} FE residual at {steps:5d} steps/period: {residual[steps]:.6f} mm "
             f"({time.perf_counter() - start:.2f} s)"
