@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from sloshtray.control.duration_search import shortest_duration
 from sloshtray.control.large_pitch import compensated_origin, lateral_specific_force
 from sloshtray.control.maneuvers import Design, Motion, design, motion
 from sloshtray.control.pendulum_response import pendulum_response
@@ -383,39 +384,3 @@ def fastest_duration(
         )
 
     return shortest_duration(ok, tolerance, f"a {distance:g} m move")
-
-
-def shortest_duration(ok: Callable[[float], bool], tolerance: float, what: str) -> float:
-    """The shortest duration [s] with ``ok(duration)`` (within ``tolerance``), by doubling from 1 s
-    (halving when 1 s is ok already) then bisection; ``what`` names the move in the refusal."""
-    low, high = first_ok_duration(ok, 1.0, 1.0, what)
-    if low is None:
-        low = high / 2
-        while ok(low):
-            high, low = low, low / 2
-            if low < tolerance:
-                return high
-    return bisect_duration(ok, low, high, tolerance)
-
-
-def first_ok_duration(
-    ok: Callable[[float], bool], start: float, step: float, what: str
-) -> tuple[float | None, float]:
-    """The first ``ok`` duration [s] of start, start + step, start + 3 step, ... (the steps doubling)
-    and the one before it (None when ``start`` is ok); refused beyond 1000 s."""
-    low, high = None, start
-    while not ok(high):
-        low, high, step = high, high + step, 2 * step
-        if high > 1e3:
-            raise InputError(f"No duration up to 1000 s meets the limits for {what}.")
-    return low, high
-
-
-def bisect_duration(
-    ok: Callable[[float], bool], low: float, high: float, tolerance: float
-) -> float:
-    """The shortest ``ok`` duration [s] between ``low`` (not ok) and ``high`` (ok), to ``tolerance``."""
-    while high - low > tolerance:
-        middle = 0.5 * (low + high)
-        low, high = (low, middle) if ok(middle) else (middle, high)
-    return high

@@ -23,8 +23,8 @@ from collections.abc import Callable
 from dataclasses import replace
 from typing import Any
 
+from sloshtray.control.duration_search import bisect_duration, first_ok_duration, shortest_duration
 from sloshtray.control.plan_limits import LimitUse, residual_hold, slosh_uses, within
-from sloshtray.control.planner import bisect_duration, first_ok_duration, shortest_duration
 from sloshtray.control.task.spatial_plan import SpatialPlan, plan_task
 from sloshtray.control.task.task import Task
 from sloshtray.defaults import MAX_RESIDUAL
