@@ -19,6 +19,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from sloshtray.control.large_pitch import compensated_origin, lateral_specific_force, lift
+from sloshtray.defaults import MAX_LENGTH
 from sloshtray.errors import InputError
 from sloshtray.files import atomic_output, csv_header, read_csv_text
 from sloshtray.identification.pendulum_model import DEFAULT_GRAVITY
@@ -153,13 +154,25 @@ def _csv_table(path: str | os.PathLike[str]) -> tuple[list[str], np.ndarray]:
     return header, table
 
 
+_POSITION_COLUMNS = ("x_P", "x_O", "z_O")
+"""[m] The columns that hold positions (bounded like every length the project takes)."""
+
+
 def _check_samples(path: str | os.PathLike[str], columns: dict[str, np.ndarray]) -> None:
-    """Finite values (naming the column and row) and uniform, increasing time."""
+    """Finite values, positions within ±MAX_LENGTH (naming the column and row) and uniform,
+    increasing time."""
     for name, values in columns.items():
         bad = np.flatnonzero(~np.isfinite(values))
         if bad.size:
             raise InputError(
                 f"The column {name!r} at row {bad[0] + 1} of {str(path)!r} is {values[bad[0]]:g}."
+            )
+    for name in _POSITION_COLUMNS:
+        far = np.flatnonzero(np.abs(columns[name]) > MAX_LENGTH)
+        if far.size:
+            raise InputError(
+                f"The column {name!r} at row {far[0] + 1} of {str(path)!r} is "
+                f"{columns[name][far[0]]:g} m, beyond ±{MAX_LENGTH:g} m."
             )
     steps = np.diff(columns["t"])
     mean = steps.mean()
