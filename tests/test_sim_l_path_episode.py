@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 
 from sloshtray.control.task.spatial_plan import plan_task
@@ -55,3 +56,18 @@ def test_the_task_episode_is_converged_in_the_physics_step():
     assert residual["RK4", 1000.0] == pytest.approx(residual["RK4", 2000.0], rel=0.02)
     assert residual["implicitfast", 1000.0] > 1.5 * residual["implicitfast", 2000.0]
     assert residual["implicitfast", 2000.0] > 1.5 * residual["RK4", 2000.0]
+
+
+def test_a_torque_shifted_to_the_reference_time_stays_within_its_limit():
+    # RK4's command leads the reference by half a step; the torque reported at t_k takes that lead
+    # out (kp times it), but never past the servo's limit: 8.9 N m sensed, lead worth -0.5 N m, limit 9.
+    from sloshtray.sim.episode.rollout import _torques_at_reference
+
+    sensed, offset, limit = (
+        np.array([[8.9, -8.9, 9.0, 1.0]]),
+        np.array([[-0.5, 0.5, 1.0, 0.25]]),
+        9.0,
+    )
+    np.testing.assert_array_equal(
+        _torques_at_reference(sensed, offset, np.full(4, limit)), [[9.0, -9.0, 9.0, 0.75]]
+    )

@@ -101,8 +101,8 @@ def test_interrupted_sweep_resumes_without_computing_a_point_twice(model, tmp_pa
     with pytest.raises(KeyboardInterrupt):
         run_grid(model, path, on_row=crash_after_four)
     assert len(read_rows(path)) == 4
-    with path.open("a") as handle:  # a crash in the middle of a write leaves a torn line
-        handle.write("0.3,1.6,0.4")
+    with path.open("ab") as handle:  # a crash in the middle of a write leaves a torn line,
+        handle.write("0.3,1.6,0.4,φ".encode()[:-1])  # here cut inside a character's bytes
     computed, skipped = run_grid(model, path)
     assert (computed, skipped) == (5, 4)
     resumed = by_key(read_rows(path))
@@ -230,6 +230,14 @@ def test_sim_sweep_records_the_episode_metrics(model, tmp_path):
     expected = phi * np.cos(omega * tau[:, None]) + rate / omega * np.sin(omega * tau[:, None])
     np.testing.assert_allclose(angles, expected, rtol=0, atol=1e-9 * np.abs(expected).max())
     assert t[0] > alone.traces.t[-1] and t[-1] >= 3.0 and rates.shape == angles.shape
+    # Damped: e^(−ζωτ) (φ_0 cos ω_d τ + (φ̇_0 + ζ ω φ_0)/ω_d sin ω_d τ), ω_d = ω √(1 − ζ²).
+    zeta = np.array([0.02, 0.05, 0.1])
+    _, damped, _ = free_swing(model, alone.traces, 2.0 + 1.0, damping_ratios=zeta)
+    omega_d, tau = omega * np.sqrt(1 - zeta**2), tau[:, None]
+    expected = np.exp(-zeta * omega * tau) * (
+        phi * np.cos(omega_d * tau) + (rate + zeta * omega * phi) / omega_d * np.sin(omega_d * tau)
+    )
+    np.testing.assert_allclose(damped, expected, rtol=0, atol=1e-6 * np.abs(expected).max())
 
 
 def test_a_method_without_a_tray_runs_one_episode_for_every_tray_mass(model, tmp_path, monkeypatch):

@@ -204,8 +204,8 @@ def _torques_at_reference(sensed: np.ndarray, offset: np.ndarray, limit: np.ndar
     """Joint torques (T, n) [N m] of the servo at t_k with the reference at t_k: the sensed torque
     (the state at t_k under the step's command) less ``offset``, kp times the command's lead over the
     reference at t_k (none but for RK4's mid-step command); a torque sensed at its limit stays there
-    (the servo clipped it)."""
-    return np.where(np.abs(sensed) >= limit, sensed, sensed - offset)
+    (the servo clipped it), and none is shifted past it."""
+    return np.where(np.abs(sensed) >= limit, sensed, np.clip(sensed - offset, -limit, limit))
 
 
 def _servo_ctrl(

@@ -9,9 +9,11 @@ method's design per tray (:func:`~sloshtray.control.maneuvers.design`: the tunin
 for the next points. With ``--sim`` a line's episode simulates the move and SIMULATED_HOLD after it;
 the rest of the residual window is the pendulums' free swing from MuJoCo's state then
 (``EpisodeOptions.simulated_hold``), and it leaves out the checks no column reports
-(``EpisodeOptions.checks``); the arm's contacts with itself or the table are a column. A method without a tray moves the same whatever the tray: its episode
-runs once per duration and distance, the other tray masses and pivot heights take its cells. A point that fails (no tray length, a plan beyond
-the robot's limits) becomes a row with its reason in the ``error`` column; the sweep goes on.
+(``EpisodeOptions.checks``); the arm's contacts with itself or the table are a column. A method
+without a tray moves the same whatever the tray: its episode runs once per duration and distance,
+the other tray masses and pivot heights take its cells (but the real-time factor, which they did not
+run). A point that fails (no tray length, a plan beyond the robot's limits) becomes a row with its
+reason in the ``error`` column; the sweep goes on.
 """
 
 from __future__ import annotations
@@ -220,8 +222,8 @@ def _simulated(
     key = None
     if isinstance(plan, Plan) and plan.design.flat is None:  # no tray: its mass and pivot unused
         key = (text, point.method, point.duration, point.distance, options)
-        if key in _TRAYLESS:
-            return dict(_TRAYLESS[key])
+        if key in _TRAYLESS:  # the figures of that episode; no real-time factor: none ran
+            return {**_TRAYLESS[key], "sim_real_time_factor": None}
     model = _model(text)
     result = run_episode(
         model,

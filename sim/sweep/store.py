@@ -87,8 +87,13 @@ class SweepStore:
         self.close()
 
     def _read_existing(self) -> None:
+        data = self.path.read_bytes()
+        # A crash during a write may have left a torn last line, even one cut inside a character:
+        # it is left out before decoding (and cut from the file below), its point computed again.
+        torn = not data.endswith(b"\n")
+        whole = data[: data.rfind(b"\n") + 1] if torn else data
         try:
-            text = self.path.read_text(encoding="utf-8")
+            text = io.StringIO(whole.decode("utf-8"), newline=None).read()  # \r\n read as \n
         except UnicodeDecodeError:
             raise InputError(
                 f"The sweep file '{self.path}' is not UTF-8 text, so not a sweep to resume; give "
@@ -107,12 +112,8 @@ class SweepStore:
                 f"The sweep file '{self.path}' has other columns than this sweep writes; "
                 "give another --out or remove it."
             )
-        if not text.endswith("\n"):
-            # A crash during a write left a torn line: drop it, its point will be computed again.
-            # Cut in place (rewriting the file would put every row at risk of the next crash).
-            # In bytes: read_text turned \r\n line ends into \n, so the text is shorter.
-            os.truncate(self.path, self.path.read_bytes().rfind(b"\n") + 1)
-            rows = rows[:-1]
+        if torn:  # cut in place: rewriting the file would put every row at risk of the next crash
+            os.truncate(self.path, len(whole))
         for line, row in enumerate(rows[1:], start=2 + head_lines):
             if len(row) != len(self.columns):
                 raise InputError(
