@@ -126,7 +126,7 @@ def test_a_sweep_file_that_is_not_text_or_stops_growing_is_named_and_resumed_who
 def test_a_task_sweep_refuses_to_resume_when_its_path_file_changed(model_file, tmp_path, capsys):
     path, task, out = tmp_path / "p.csv", tmp_path / "t.toml", tmp_path / "s.csv"
     path.write_text("t,x,y,z\n0,0,0,0\n1,0.1,0,0\n2,0.2,0.05,0\n")
-    task.write_text('start = [-0.1, 0.3, 0.25]\npath = "p.csv"\nduration = 2\n')
+    task.write_text('start = [-0.1, 0.3, 0.25]\npath = "p.csv"\nduration = 2\ntolerance = 0.01\n')
     assert _sweep(model_file, out, "--task", str(task), "--duration", "2") == 0
     path.write_text("t,x,y,z\n0,0,0,0\n1,0.1,0,0\n2,0.2,-0.05,0\n")  # the same length, mirrored
     assert _sweep(model_file, out, "--task", str(task), "--duration", "2") == 2

@@ -89,3 +89,23 @@ def test_the_fit_has_the_same_bits_on_any_blas_thread_count():
         for threads in ("1", "2")
     }
     assert len(bits) == 1
+
+
+def test_the_distance_from_a_polyline_is_exact_to_its_resolution():
+    # The point (0.5, 0) lies on the first segment, but its nearest vertex, (0.45, 0.1), ends the
+    # last: the segments about that vertex alone would say 0.1 m.
+    polyline = np.array([[0, 0, 0], [1, 0, 0], [1, 0.1, 0], [0.45, 0.1, 0]], dtype=float)
+    points = np.array([[0.5, 0, 0], [0.5, 0.05, 0], [1.2, 0.05, 0.0]])
+    exact = np.array([0.0, 0.05, 0.2])
+    assert np.all(np.abs(polyline_distance(points, polyline) - exact) <= 5e-5)
+
+
+def test_a_few_samples_are_measured_from_their_polyline_too():
+    # Ten samples of a right angle: the one polynomial through them swings wide of the corner's
+    # two segments; that swing is the fit's deviation (it was reported as 0).
+    a = np.linspace(0.0, 0.1, 5)
+    samples = np.vstack([np.column_stack([a, 0 * a, 0 * a]), [[0.1, b, 0.0] for b in a[1:] + 0.02]])
+    path = fitted_to_samples(samples + CORNER)
+    assert samples.shape[0] == 9 and path.fit_deviation > 0.005
+    dense = path.dense(4001)
+    assert path.fit_deviation == pytest.approx(polyline_distance(dense, samples + CORNER).max())

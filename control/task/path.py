@@ -96,9 +96,16 @@ def check_polyline(points: np.ndarray, names: list[str]) -> None:
             )
 
 
+POLYLINE_RESOLUTION = 1e-4
+"""[m] The longest piece a polyline is cut into for :func:`polyline_distance` (its error bound x 2)."""
+
+
 def polyline_distance(points: np.ndarray, polyline: np.ndarray) -> np.ndarray:
-    """Distance (T,) [m] of each point (T, 3) from the polyline (m, 3): from the two segments about
-    its nearest vertex."""
+    """Distance (T,) [m] of each point (T, 3) from the polyline (m, 3), at most POLYLINE_RESOLUTION / 2
+    above the exact one: the polyline cut into pieces of at most that length, the distance from the
+    two pieces about the point's nearest vertex (the nearest point's piece has a vertex within half
+    a piece of it, so the nearest vertex is no farther than the distance plus that)."""
+    polyline = _cut(np.asarray(polyline, dtype=float), POLYLINE_RESOLUTION)
     _, nearest = cKDTree(polyline).query(points)
     distance = np.full(points.shape[0], np.inf)
     for first in (np.maximum(nearest - 1, 0), np.minimum(nearest, polyline.shape[0] - 2)):
@@ -107,6 +114,19 @@ def polyline_distance(points: np.ndarray, polyline: np.ndarray) -> np.ndarray:
         u = np.clip(((points - start) * step).sum(axis=1) / length2, 0.0, 1.0)
         distance = np.minimum(distance, np.linalg.norm(start + u[:, None] * step - points, axis=1))
     return distance
+
+
+def _cut(polyline: np.ndarray, longest: float) -> np.ndarray:
+    """The polyline (m, 3) with each segment cut evenly into pieces of at most ``longest`` [m]."""
+    if polyline.shape[0] < 2:
+        return polyline
+    steps = np.diff(polyline, axis=0)
+    pieces = np.maximum(np.ceil(np.linalg.norm(steps, axis=1) / longest).astype(int), 1)
+    segment = np.repeat(np.arange(steps.shape[0]), pieces)
+    fraction = (np.arange(segment.size) - np.repeat(np.cumsum(pieces) - pieces, pieces)) / pieces[
+        segment
+    ]
+    return np.vstack([polyline[segment] + fraction[:, None] * steps[segment], polyline[-1:]])
 
 
 def _chord_nodes(points: np.ndarray) -> np.ndarray:
@@ -135,8 +155,16 @@ def fitted_to_samples(samples: np.ndarray) -> GeometricPath:
     samples = samples[keep]
     if samples.shape[0] < 2:
         raise InputError("The path does not move: all its points coincide within 1 µm.")
-    if samples.shape[0] <= DEGREE + 1:
-        return replace(through_points(samples), fitted=True)  # through every sample
+    path = through_points(samples) if samples.shape[0] <= DEGREE + 1 else _smoothed(samples)
+    dense = path.dense(4001)
+    both_ways = max(
+        polyline_distance(samples, dense).max(), polyline_distance(dense, samples).max()
+    )
+    return replace(path, fitted=True, samples=samples, fit_deviation=float(both_ways))
+
+
+def _smoothed(samples: np.ndarray) -> GeometricPath:
+    """The penalised least-squares B-spline through many samples (n, 3), chord-length parameter."""
     nodes = _chord_nodes(samples)
     segments = min(MAX_SEGMENTS, (samples.shape[0] - 1) // (DEGREE + 1))
     knots = np.concatenate([np.zeros(DEGREE), np.linspace(0.0, 1.0, segments + 1), np.ones(DEGREE)])
@@ -151,10 +179,4 @@ def fitted_to_samples(samples: np.ndarray) -> GeometricPath:
     penalty *= SMOOTHING * np.trace(normal) / np.trace(penalty)
     coefficients = np.linalg.solve(normal + penalty, weighted @ samples)
     spline = BSpline(knots, coefficients, DEGREE)
-    ends = spline(np.array([0.0, 1.0]))
-    path = GeometricPath(spline, ends, np.array([0.0, 1.0]))
-    dense = path.dense(4001)
-    both_ways = max(
-        polyline_distance(samples, dense).max(), polyline_distance(dense, samples).max()
-    )
-    return replace(path, fitted=True, samples=samples, fit_deviation=float(both_ways))
+    return GeometricPath(spline, spline(np.array([0.0, 1.0])), np.array([0.0, 1.0]))
