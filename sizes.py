@@ -34,7 +34,7 @@ def memory_limit(nbytes: float) -> Iterator[None]:
 
 def check_memory(what: str, nbytes: float) -> None:
     """Refuse (InputError) when ``what`` is estimated to need more than the limit."""
-    if not nbytes <= _limit:  # NaN is refused too
+    if not (math.isfinite(nbytes) and nbytes <= _limit):  # NaN and inf too, whatever the limit
         raise InputError(
             f"{what} would need about {nbytes / 1e9:.3g} GB, more than the limit of "
             f"{_limit / 1e9:.3g} GB; ask for less"

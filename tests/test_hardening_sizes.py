@@ -19,12 +19,14 @@ def model_file(tmp_path_factory):
     return path
 
 
-def _refused(argv, capsys, *named):
+def _refused(argv, capsys, *named) -> str:
+    """The one sentence ``main(argv)`` refuses with (exit 2), holding every word of ``named``."""
     assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1, err
     for word in named:
         assert word in err[0], err[0]
+    return err[0]
 
 
 def test_a_plan_of_days_is_refused_with_its_estimate(model_file, capsys):
@@ -70,7 +72,12 @@ def test_an_fe_transient_of_1e11_steps_a_period_is_refused_by_its_estimate(tmp_p
         "--json",
         str(record),
     ]
-    _refused(validate, capsys, "An FE transient of 1.7e+12 steps", "GB")
+    _refused(validate, capsys, "An FE transient of 1.7e+12 steps", "--steps-per-period", "GB")
+    assert not record.exists()
+    # The estimate counts the integrator's states, rates and loads at every step (8192 steps a
+    # period of cylinder49: 0.34 GB; it said 0.001 GB and took 0.3 GB past a 0.1 GB limit).
+    validate[3:4] = ["8192", "--max-memory", "0.1"]
+    _refused(validate, capsys, "1.39e+05 steps", "0.343 GB", "limit of 0.1 GB")
     assert not record.exists()
 
 
@@ -79,8 +86,13 @@ def test_a_task_of_1e308_seconds_is_refused_by_its_size_without_an_impossible_hi
 ):
     task = tmp_path / "t.toml"  # a task's plan skipped the line's size check: an OverflowError
     task.write_text("start = [-0.1, 0.3, 0.25]\ngoal = [0.1, 0.3, 0.25]\nduration = 1e308\n")
-    _refused(["plan", str(model_file), "--task", str(task)], capsys, "inf GB", "ask for less.")
-    assert "--max-memory" not in capsys.readouterr().err  # it suggested '--max-memory inf'
+    sentence = _refused(["plan", str(model_file), "--task", str(task)], capsys, "inf GB", "less.")
+    assert "--max-memory" not in sentence  # it suggested '--max-memory inf'
+    # However high the limit: an infinite estimate is refused (--max-memory 1e308 let it through
+    # into an OverflowError).
+    _refused(
+        ["plan", str(model_file), "--task", str(task), "--max-memory", "1e308"], capsys, "inf GB"
+    )
 
 
 def test_a_3d_mesh_beyond_the_machine_is_refused_and_2_mm_meshes_are_not(

@@ -83,7 +83,7 @@ def model_modes(fe_model: FEModel, count: int) -> list[SloshingMode]:
 def modes_up_to(fe_model: FEModel, frequency_hz: float, count: int = 0) -> list[SloshingMode]:
     """Every nonzero-frequency mode of one FE model up to ``frequency_hz`` (and at least the ``count``
     lowest), ascending, and the modes above them that its basis holds (``FEModel.modal_basis`` for
-    the reach ω²/g: the condensation's are all of them, a sparse basis's reach twice that eigenvalue)."""
+    the reach ω²/g: the condensation's are all of them, a sparse basis's up to 1/SERIES_REACH times that eigenvalue)."""
     basis = fe_model.modal_basis(count, reach=(2 * np.pi * frequency_hz) ** 2 / fe_model.g)
     return _modes_of(fe_model, basis, np.flatnonzero(~basis.zero_modes))
 

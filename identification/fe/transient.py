@@ -203,10 +203,13 @@ def simulate_fe_transient(
     omega_max = highest_mode_of_interest(model) if highest_mode is None else float(highest_mode)
     dt_max = time_step(omega_max, steps_per_period)
     points = model.wall_points if points is None else np.atleast_2d(np.asarray(points, float))
-    samples = np.ceil((end_time - t[0]) / dt_max) + 1  # the grid, its inputs and outputs: 8 B each
+    samples = np.ceil((end_time - t[0]) / dt_max) + 1
+    # 8 B a number: the grid, its inputs and outputs, and the integrator's states, their rates and
+    # loads at every step, over the modes (at most one per surface DOF) or every DOF (direct).
+    width = model.surface_dofs.size if route == "condensed" else model.K.shape[0]
     check_memory(
-        f"An FE transient of {samples:.3g} steps ({steps_per_period} a period of its highest mode)",
-        samples * 8 * (4 + 2 * points.shape[0]),
+        f"An FE transient of {samples:.3g} steps (--steps-per-period {steps_per_period})",
+        samples * 8 * (4 + 2 * points.shape[0] + 3 * width),
     )  # 1e11 steps a period ran out of memory part way
     steps = int(samples) - 1
     dt = (end_time - t[0]) / steps
