@@ -1,15 +1,15 @@
 """The shortest duration of a task within the limits (``plan --task ... --fastest``).
 
-The same search as the straight line (:func:`~sloshtray.control.planner.shortest_duration`): peak
+The same search as the straight line (:func:`~sloshtray.control.duration_search.shortest_duration`): peak
 tilt and container acceleration, the linear check's peak pendulum angle and residual wall elevation
 (:func:`~sloshtray.control.plan_limits.slosh_uses`: slosh-free and within the linear model), the
 task's deviation tolerance (a plan beyond it is refused), and a further check (the robot's: IK
 along the whole 3-D path, joint speeds and torques). The bisection plans with the constant-g tray
 design (its tilt, acceleration and path differ from the time-varying design's by O(f_z'/g − 1), and
 it costs a fifth); the duration found is then planned with the time-varying design and lengthened,
-by doubling steps of the tolerance and a bisection (the planner's
-:func:`~sloshtray.control.planner.first_ok_duration` and
-:func:`~sloshtray.control.planner.bisect_duration`), until that plan meets the limits too, or, when
+by doubling steps of the tolerance and a bisection
+(:func:`~sloshtray.control.duration_search.first_ok_duration`,
+:func:`~sloshtray.control.duration_search.bisect_duration`), until that plan meets the limits too, or, when
 it meets them already, shortened the same way while it does (the time-varying design leaves less
 residual slosh than the constant-g one); the limits are then read off the search's own plan of that
 duration. The bound named is the limit the

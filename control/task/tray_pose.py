@@ -193,9 +193,11 @@ def path_deviation(
 def check_tolerance(task: Task, duration: float, deviation: float) -> None:
     """Refuse a container leaving the path by more than the task's tolerance (``deviation`` [m])."""
     if deviation > task.tolerance:
-        needed = duration * math.sqrt(deviation / task.tolerance)
+        # The deviation scales about as 1/T² (the flat output's correction terms); never below
+        # the refused duration itself, and printed to enough digits to be above it.
+        needed = max(duration * math.sqrt(deviation / task.tolerance), 1.01 * duration)
         raise InputError(
             f"The duration {duration:g} s is too short for the tolerance: the container would leave "
             f"the path by {deviation * 1e3:.3g} mm, more than {task.tolerance * 1e3:g} mm; "
-            f"choose about {needed:.2g} s or more, or a larger tolerance."
+            f"choose about {math.ceil(needed * 100) / 100:g} s or more, or a larger tolerance."
         )
