@@ -3,6 +3,7 @@ mesh is warned about with its expected error (issue 16, class 5)."""
 
 import pytest
 
+from sloshtray.errors import InputError
 from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.fe import surface_route
 from sloshtray.identification.fe.memory_estimate import check_fe_memory, fe_memory
@@ -147,3 +148,17 @@ def test_a_million_modes_are_refused_by_their_memory_and_max_memory_moves_the_bo
     # No fixed cap: the modes' estimated memory (20 kB each at the default mesh) against the limit.
     _refused(["modes", "martini", "--count", "1000000"], capsys, "1000000 modes of 'martini'")
     _refused(["modes", "cylinder", "--count", "40", "--max-memory", "0.0005"], capsys, "0.0008 GB")
+
+
+def test_the_dense_condensation_checks_its_own_size_whatever_route_led_to_it():
+    # A large free surface is estimated on the sparse route before meshing; a request for many of
+    # its modes can still fall back to the dense condensation, which checks (surface DOFs)² itself.
+    from sloshtray.identification.fe.model import build_fe_model
+    from sloshtray.sizes import memory_limit
+
+    fe = build_fe_model(load_container("cylinder"), "3d", mesh_size=0.012)
+    n = fe.surface_dofs.size
+    with memory_limit(10 * 8 * n**2 * 0.9), pytest.raises(InputError, match=f"{n} DOFs"):
+        _ = fe.condensation
+    with memory_limit(10 * 8 * n**2 * 1.1):
+        assert fe.condensation.eigenvalues.size == n

@@ -29,13 +29,14 @@ from sloshtray.defaults import MODEL_KINDS
 from sloshtray.errors import InputError
 from sloshtray.identification.fe.axisymmetric import MeridianForms, check_azimuthal_order
 from sloshtray.identification.fe.condensation import SurfaceCondensation
-from sloshtray.identification.fe.memory_estimate import check_fe_memory
+from sloshtray.identification.fe.memory_estimate import DENSE_SURFACE_COPIES, check_fe_memory
 from sloshtray.identification.fe.sparse_modes import SERIES_REACH, SparseModalBasis
 from sloshtray.identification.fe.surface_route import dense_surface
 from sloshtray.identification.fe.volume import VolumeDiscretisation
 from sloshtray.identification.geometry.container import Container
 from sloshtray.identification.geometry.meshing import meridian_mesh, volume_mesh
 from sloshtray.identification.pendulum_model import DEFAULT_DENSITY, DEFAULT_GRAVITY
+from sloshtray.sizes import check_memory
 
 
 class Discretisation(Protocol):
@@ -148,7 +149,14 @@ class FEModel:
 
     @cached_property
     def condensation(self) -> SurfaceCondensation:
-        """The exact free-surface condensation (modes and static parts), computed once."""
+        """The exact free-surface condensation (modes and static parts), computed once; its dense
+        arrays checked against the memory limit first (the estimate before meshing expects the
+        sparse route on a large surface, and a request for many modes can still lead here)."""
+        n = self.surface_dofs.size
+        check_memory(
+            f"The dense condensation of the free surface's {n} DOFs",
+            DENSE_SURFACE_COPIES * 8 * n**2,
+        )
         return SurfaceCondensation.of(self.K, self.M_s, self.surface_dofs)
 
     def modal_basis(self, count: int, reach: float = 0.0) -> SurfaceCondensation | SparseModalBasis:
