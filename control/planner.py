@@ -26,7 +26,6 @@ from sloshtray.defaults import (
     CONTROL_MODES,
     DISTANCE,
     DURATION,
-    MAX_LENGTH,
     METHOD,
     PIVOT_HEIGHT,
     RESIDUAL_PERIODS,
@@ -35,6 +34,7 @@ from sloshtray.defaults import (
 )
 from sloshtray.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
+from sloshtray.lengths import check_length
 from sloshtray.sizes import check_memory
 
 _RESCALE_ITERATIONS = 20  # secant steps on the distance (3 at 0.2 rad pitch, 9 at 0.7 rad)
@@ -319,8 +319,7 @@ def plan_maneuver(
     reuses it across durations), default made here.
     """
     _positive("distance", distance, "m")
-    if distance > MAX_LENGTH:  # a move of 1e308 m overflowed into 'a pitch of nan rad'
-        raise InputError(f"The distance must be at most {MAX_LENGTH:g} m, not {distance!r} m.")
+    check_length("The distance", distance)  # 1e308 m overflowed into 'a pitch of nan rad'
     _positive("duration", duration, "s")
     check_sample_rate(model, sample_rate)
     hold = RESIDUAL_PERIODS * first_mode_period(model) if hold is None else hold

@@ -19,10 +19,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from sloshtray.control.large_pitch import compensated_origin, lateral_specific_force, lift
-from sloshtray.defaults import MAX_LENGTH
 from sloshtray.errors import InputError
 from sloshtray.files import atomic_output, csv_header, read_csv_text
 from sloshtray.identification.pendulum_model import DEFAULT_GRAVITY
+from sloshtray.lengths import check_length
 from sloshtray.rotations import rotations_about
 
 CSV_COLUMNS = ("t", "x_P", "xd_P", "xdd_P", "phi", "phid", "phidd", "x_O", "z_O")
@@ -168,12 +168,9 @@ def _check_samples(path: str | os.PathLike[str], columns: dict[str, np.ndarray])
                 f"The column {name!r} at row {bad[0] + 1} of {str(path)!r} is {values[bad[0]]:g}."
             )
     for name in _POSITION_COLUMNS:
-        far = np.flatnonzero(np.abs(columns[name]) > MAX_LENGTH)
-        if far.size:
-            raise InputError(
-                f"The column {name!r} at row {far[0] + 1} of {str(path)!r} is "
-                f"{columns[name][far[0]]:g} m, beyond ±{MAX_LENGTH:g} m."
-            )
+        check_length(
+            f"The column {name!r} of {str(path)!r}", columns[name], row=lambda i: f"row {i + 1}"
+        )
     steps = np.diff(columns["t"])
     mean = steps.mean()
     off = np.flatnonzero(~(np.abs(steps - mean) <= _UNIFORM_STEP * abs(mean)) | (steps <= 0))

@@ -16,10 +16,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sloshtray.defaults import MAX_LENGTH
 from sloshtray.errors import InputError
 from sloshtray.identification.model_schema import MASS_LIMIT
 from sloshtray.identification.pendulum_model import PendulumModel
+from sloshtray.lengths import check_length
 
 
 @dataclass(frozen=True)
@@ -57,10 +57,9 @@ def check_control_modes(model: PendulumModel, control_modes: int) -> None:
 def check_tray(pivot_height: float, tray_mass: float) -> None:
     """L_P [m] and m_T [kg] must be positive and at most MAX_LENGTH and the models' MASS_LIMIT (1e308
     overflowed the mass matrix into a traceback)."""
-    if not 0 < pivot_height <= MAX_LENGTH:
-        raise InputError(
-            f"The pivot height must be positive and at most {MAX_LENGTH:g} m, not {pivot_height!r} m."
-        )
+    if not pivot_height > 0:
+        raise InputError(f"The pivot height must be positive, not {pivot_height!r} m.")
+    check_length("The pivot height", pivot_height)
     if not 0 < tray_mass <= MASS_LIMIT:
         raise InputError(
             f"The tray mass must be positive and at most {MASS_LIMIT:g} kg, not {tray_mass!r} kg."

@@ -11,10 +11,15 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from sloshtray.defaults import MAX_LENGTH
+
 MASS_LIMIT = 1e4  # [kg] far above any glass of liquid a UR3e can carry, far below overflow
-LENGTH_LIMIT = 100.0  # [m]
+LENGTH_LIMIT = MAX_LENGTH  # [m] the one bound of every length the project takes
 INERTIA_LIMIT = 1e6  # [kg m^2]
 DENSITY_LIMIT = 1e5  # [kg/m^3]
+GRAVITY_MIN = (
+    1e-2  # [m/s^2] far below any moon's (Ceres 0.28); 1e-300 made the FE matrices singular
+)
 GRAVITY_LIMIT = 1e3  # [m/s^2]
 
 _CONTAINER_TEXT = ("name", "kind", "source", "content_hash")
@@ -103,7 +108,7 @@ def schema_problems(record: Any, schema: str) -> list[str]:
     container = check.section(record, "container", dict, "an object")
     if container is not None:
         check.number(container, "density", "container", 0, DENSITY_LIMIT, open_low=True)
-        check.number(container, "g", "container", 0, GRAVITY_LIMIT, open_low=True)
+        check.number(container, "g", "container", GRAVITY_MIN, GRAVITY_LIMIT, open_low=False)
         for key in _CONTAINER_TEXT:
             if key in container and not isinstance(container[key], str):
                 check.fail(f"container.{key}", "a text", container[key])

@@ -140,7 +140,10 @@ def _set_cell(row: int, name: str, value: str):
         (_set_cell(5, "phi", "nan"), "column 'phi' at row 5 of .* is nan"),
         (_set_cell(7, "xdd_P", "inf"), "column 'xdd_P' at row 7 of .* is inf"),
         (_set_cell(3, "phid", "abc"), "column 'phid' at row 3 of .* is not a number: 'abc'"),
-        (_set_cell(6, "x_P", "1e308"), "column 'x_P' at row 6 of .* is 1e\\+308 m, beyond ±1000 m"),
+        (
+            _set_cell(6, "x_P", "1e308"),
+            "column 'x_P' of .* must lie within ±1000 m, not 1e\\+308 m at row 6",
+        ),
         (_set_cell(9, "t", "0.00805"), "column 't' of .* is not uniform: row 9"),
     ],
 )

@@ -243,7 +243,7 @@ def test_a_trajectory_or_start_beyond_a_kilometre_is_named(tmp_path, capsys):
     csv.write_text("t_s,x_m,y_m,z_m,qx,qy,qz,qw\n" + "\n".join(rows) + "\n")
     episode = ["episode", "cylinder49", "--json", str(tmp_path / "e.json")]
     # Both were overflow warnings and a solver's sentence, or a mink traceback.
-    _refused([*episode, "--trajectory", str(csv)], capsys, "far_trajectory.csv, line 4", "±1000 m")
+    _refused([*episode, "--trajectory", str(csv)], capsys, "csv: the position", "at line 4")
     _refused([*episode, "--start=1e308,0.3,0.25"], capsys, "start", "1e+308", "±1000 m")
     assert sorted(os.listdir(tmp_path)) == ["far_trajectory.csv"]
 
@@ -271,7 +271,7 @@ def test_a_glass_a_direction_and_frequencies_of_1e308(tmp_path, capsys):
     record = tmp_path / "e.json"
     episode = ["episode", "cylinder49", "--json", str(record)]
     # A MuJoCo 'non-finite vertex' traceback; the identify sentence named no option.
-    _refused([*episode, "--wall-thickness", "1e308"], capsys, "wall_thickness", "1e+308")
+    _refused([*episode, "--wall-thickness", "1e308"], capsys, "--wall-thickness", "1e+308")
     _refused(["identify", "cylinder49", "--fmax", "1e308"], capsys, "--fmax", "1e+308")
     assert not record.exists()
     from sloshtray.errors import InputError
@@ -290,12 +290,16 @@ def test_a_glass_a_direction_and_frequencies_of_1e308(tmp_path, capsys):
     ("fields", "named"),
     [  # an OverflowError, a gmsh exception, 'mesh_size ... not None', a hang (g = 1e308)
         ('kind = "box"\nsize = [1e308, 0.06]\nheight = 0.08', "1e+308 x 0.06 x 0.05 m"),
-        ('kind = "box"\nsize = [1e-308, 0.06]\nheight = 0.08', "within 0.0001..100 m"),
+        ('kind = "box"\nsize = [1e-308, 0.06]\nheight = 0.08', "within 0.0001..1000 m"),
         ('kind = "axisymmetric"\nprofile = [[0, 0], [1e308, 0], [1e308, 1e308]]', "inf x inf"),
         ('kind = "axisymmetric"\nprofile = [[0, 0], [0.04, 0], [0.04, 0.08]]\ng = 1e308', "g must"),
         (
             'kind = "axisymmetric"\nprofile = [[0, 0], [0.04, 0], [0.04, 0.08]]\ndensity = 1e308',
-            "density must be at most 100000 kg/m³",
+            "density must lie within 0..100000 kg/m³",
+        ),
+        (  # a LinAlgError traceback in validate
+            'kind = "axisymmetric"\nprofile = [[0, 0], [0.04, 0], [0.04, 0.08]]\ng = 1e-300',
+            "g must lie within 0.01..1000 m/s², not 1e-300",
         ),
     ],
 )

@@ -127,7 +127,10 @@ def test_a_replay_never_prints_nan_and_exits_0(tmp_path, capsys):
     height.write_text("t_s,height_mm\n0,1e308\n1,1e308\n2,-1e308\n")
     assert main(["replay", str(trajectory), "--height", str(height)]) == 2
     captured = capsys.readouterr()
-    assert captured.out == "" and "line 2: the height 1e+308 mm lies beyond" in captured.err
+    assert (
+        captured.out == ""
+        and "the height must lie within ±1000 m, not 1e+308 mm at line 2." in captured.err
+    )
 
 
 def test_outputs_published_together_appear_only_when_the_block_succeeds(tmp_path):

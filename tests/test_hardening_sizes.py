@@ -126,8 +126,16 @@ def test_huge_lists_and_profiles_are_refused(model_file, tmp_path, capsys):
     grid = ["--tray-mass", "0.1:1:1000", "--duration", "1:2:1000"]
     _refused([*sweep, *grid], capsys, "1000000 points")
     one = ["--tray-mass", "0.3", "--duration", "1.6"]
-    _refused([*sweep, *one, "--distance", "0.45,1e308"], capsys, "--distance lists 1e+308 m")
-    _refused([*sweep, *one, "--pivot-height=2e3"], capsys, "--pivot-height lists 2000 m")
+    _refused(
+        [*sweep, *one, "--distance", "0.45,1e308"],
+        capsys,
+        "--distance must lie within ±1000 m, not 1e+308 m.",
+    )
+    _refused(
+        [*sweep, *one, "--pivot-height=2e3"],
+        capsys,
+        "--pivot-height must lie within ±1000 m, not 2000 m.",
+    )
     points = ", ".join(f"[{0.04 * i / 1e3:.6f}, 0.0]" for i in range(1001))
     container = tmp_path / "c.toml"
     container.write_text(

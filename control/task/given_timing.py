@@ -22,9 +22,10 @@ from sloshtray.control.planner import check_sample_rate
 from sloshtray.control.slosh_measures import first_mode_period, peak_and_residual
 from sloshtray.control.task.sampled_motion import sampled_response, tilt_frames, wall_elevation
 from sloshtray.control.task.spatial_plan import SpatialPlan, SpatialTrajectory, amplitude
-from sloshtray.defaults import MAX_LENGTH, RESIDUAL_PERIODS
+from sloshtray.defaults import RESIDUAL_PERIODS
 from sloshtray.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
+from sloshtray.lengths import check_length
 from sloshtray.rotations import tilt_rotvecs
 
 METHOD = "given"
@@ -71,11 +72,7 @@ def given_timing_plan(
     finite = np.isfinite(t).all() and np.isfinite(positions).all() and np.isfinite(rotations).all()
     if not finite:
         raise InputError("The timed motion holds NaN or inf.")
-    if not np.abs(positions).max() <= MAX_LENGTH:  # its sums would overflow
-        raise InputError(
-            f"The timed motion reaches a coordinate of {np.abs(positions).max():g} m; a task's "
-            f"points lie within ±{MAX_LENGTH:g} m."
-        )
+    check_length("The timed motion's position", positions, row=lambda i: f"sample {i + 1}")
     steps = np.diff(t)
     step = float(steps.mean())
     if t[0] != 0 or not step > 0 or np.ptp(steps) > UNIFORM_TOLERANCE * step:

@@ -33,8 +33,8 @@ from sloshtray.control.task.path import (
     fitted_to_samples,
     through_points,
 )
-from sloshtray.defaults import MAX_LENGTH
 from sloshtray.errors import InputError
+from sloshtray.lengths import check_length
 from sloshtray.resources import asset_path
 
 DEFAULT_TOLERANCE = 0.005  # [m]
@@ -91,11 +91,9 @@ def _point(name: str, value: Any) -> np.ndarray:
         point = np.asarray(value, dtype=float) if numbers else np.zeros(0)
     except (TypeError, ValueError):
         point = np.zeros(0)
-    if point.shape != (3,) or not np.all(np.abs(point) <= MAX_LENGTH):
-        raise InputError(
-            f"The task field '{name}' must be 3 coordinates within ±{MAX_LENGTH:g} m, "
-            f"not {value!r}."
-        )
+    if point.shape != (3,):
+        raise InputError(f"The task field '{name}' must be 3 coordinates, not {value!r}.")
+    check_length(f"The task field '{name}'", point)
     return point
 
 
@@ -201,11 +199,11 @@ def task_from_mapping(
         samples = samples[0] + scale * (samples - samples[0])
         if "start" in fields:
             samples = samples - samples[0] + _point("start", fields["start"])
-        if not np.all(np.abs(samples) <= MAX_LENGTH):
-            raise InputError(
-                f"The path {str(fields['path'])!r} (scale {scale:g}) reaches beyond "
-                f"±{MAX_LENGTH:g} m; a task's points lie within that."
-            )
+        check_length(
+            f"The path {str(fields['path'])!r} (scale {scale:g})",
+            samples,
+            row=lambda i: f"sample {i + 1}",
+        )
         geometric = fitted_to_samples(samples)
         start, goal = geometric.points[0], geometric.points[-1]
         if "goal" in fields and np.linalg.norm(_point("goal", fields["goal"]) - goal) > 1e-3:

@@ -23,8 +23,9 @@ from sloshtray.identification.geometry.surface_cut import (
     volume_and_moment_below,
 )
 from sloshtray.identification.geometry.surface_mesh import SurfaceMesh, read_triangles
-from sloshtray.identification.model_schema import DENSITY_LIMIT, GRAVITY_LIMIT
+from sloshtray.identification.model_schema import DENSITY_LIMIT, GRAVITY_LIMIT, GRAVITY_MIN
 from sloshtray.identification.pendulum_model import DEFAULT_DENSITY, DEFAULT_GRAVITY
+from sloshtray.lengths import check_length
 
 MAX_PROFILE_POINTS = 1000
 """Points of an axisymmetric profile: a wall is a few dozen; 1e5 makes gmsh crawl."""
@@ -61,9 +62,13 @@ def container_fields(path: Path) -> dict[str, Any]:
         "name": name,
         "kind": kind,
         "density": _positive(data, "density", "kg/m³", DEFAULT_DENSITY, DENSITY_LIMIT),
-        "g": _positive(data, "g", "m/s²", DEFAULT_GRAVITY, GRAVITY_LIMIT),  # 1e308 hung
+        "g": _positive(
+            data, "g", "m/s²", DEFAULT_GRAVITY, GRAVITY_LIMIT, GRAVITY_MIN
+        ),  # 1e308 hung
         "mesh_size": _positive(data, "mesh_size", "m", None),
     }
+    if fields["mesh_size"] is not None:
+        check_length("mesh_size", fields["mesh_size"])
     digest = hashlib.sha256(raw)
     if kind == "axisymmetric":
         fields.update(_axisymmetric(data))
@@ -168,15 +173,21 @@ def _fill_height(data: dict[str, Any], rim: float, volume: Any) -> float:
 
 
 def _positive(
-    data: dict[str, Any], key: str, unit: str, default: float | None, limit: float = math.inf
+    data: dict[str, Any],
+    key: str,
+    unit: str,
+    default: float | None,
+    limit: float = math.inf,
+    low: float = 0.0,
 ) -> float | None:
+    """``data[key]`` (or ``default``) if a number > 0, at least ``low`` and at most ``limit``."""
     if key not in data:
         return default
     value = data[key]
     if not _is_number(value) or not math.isfinite(value) or value <= 0:
         raise InputError(f"{key} must be a positive number in {unit}, not {value!r}")
-    if value > limit:  # the model JSON's own bound
-        raise InputError(f"{key} must be at most {limit:g} {unit}, not {value!r}")
+    if not low <= value <= limit:  # the model JSON's own bounds
+        raise InputError(f"{key} must lie within {low:g}..{limit:g} {unit}, not {value!r}")
     return float(value)
 
 

@@ -30,9 +30,10 @@ import numpy as np
 import numpy.typing as npt
 from dm_control import mjcf
 
-from sloshtray.defaults import MAX_LENGTH, WALL_THICKNESS
+from sloshtray.defaults import WALL_THICKNESS
 from sloshtray.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
+from sloshtray.lengths import check_length
 from sloshtray.rotations import QUAT_WXYZ_FLANGE_CONTAINER, R_FLANGE_CONTAINER
 from sloshtray.sim.episode.glass_mesh import check_profile, glass_mesh
 
@@ -57,7 +58,7 @@ class GlassOptions:
     segments: int = 48  # facets of the revolved glass mesh
 
     def validate(self) -> None:
-        """InputError naming the first non-positive dimension."""
+        """InputError naming the first dimension not positive or beyond ±MAX_LENGTH."""
         for name in (
             "wall_thickness",
             "glass_density",
@@ -68,12 +69,10 @@ class GlassOptions:
             "flange_offset",
         ):
             if not getattr(self, name) > 0:
-                raise InputError(
-                    f"glass option {name} must be positive, got {getattr(self, name)!r}"
-                )
+                raise InputError(f"{_label(name)} must be positive, got {getattr(self, name)!r}.")
         for name in ("stem_length", "bracket_mass"):
             if getattr(self, name) < 0:
-                raise InputError(f"glass option {name} must be >= 0, got {getattr(self, name)!r}")
+                raise InputError(f"{_label(name)} must be >= 0, got {getattr(self, name)!r}.")
         for name in (
             "wall_thickness",
             "stem_length",
@@ -81,11 +80,16 @@ class GlassOptions:
             "foot_radius",
             "flange_offset",
         ):
-            if not getattr(self, name) <= MAX_LENGTH:  # 1e308 m gave MuJoCo non-finite vertices
-                raise InputError(
-                    f"glass option {name} must be at most {MAX_LENGTH:g} m, got "
-                    f"{getattr(self, name)!r}"
-                )
+            check_length(_label(name), getattr(self, name))  # 1e308 m: non-finite
+
+
+_OPTIONS = {"wall_thickness": "--wall-thickness"}
+"""The fields the command line sets: a refusal names their option too."""
+
+
+def _label(field: str) -> str:
+    option = f" ({_OPTIONS[field]})" if field in _OPTIONS else ""
+    return f"The glass option {field}{option}"
 
 
 def damping_coefficients(model: PendulumModel, damping_ratios: npt.ArrayLike | None) -> np.ndarray:

@@ -19,8 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from sloshtray.defaults import MAX_LENGTH
 from sloshtray.errors import InputError
+from sloshtray.lengths import check_length
 
 TRAJECTORY_HEADER = ("t_s", "x_m", "y_m", "z_m", "qx", "qy", "qz", "qw")
 HEIGHT_HEADER = ("t_s", "height_mm")
@@ -122,13 +122,7 @@ def read_trajectory(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarra
         raise InputError(
             f"{path}, line {line_numbers[row]}: the quaternion has norm {norm[row]:.6g}, not 1."
         )
-    far = np.abs(table[:, 1:4]).max(axis=1) > MAX_LENGTH
-    if np.any(far):
-        row = int(np.argmax(far))
-        raise InputError(
-            f"{path}, line {line_numbers[row]}: the position {table[row, 1:4].tolist()} m lies "
-            f"beyond ±{MAX_LENGTH:g} m."
-        )
+    check_length(f"{path}: the position", table[:, 1:4], row=lambda i: f"line {line_numbers[i]}")
     steps = np.diff(table[:, 0])
     if np.ptp(steps) > _UNIFORM_TOLERANCE * steps.mean():
         row = int(np.argmax(np.abs(steps - np.median(steps)))) + 1
@@ -142,13 +136,7 @@ def read_trajectory(path: str | Path) -> tuple[np.ndarray, np.ndarray, np.ndarra
 def read_height(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
     """t (H,) [s] and the measured height (H,) [m] of a ``*_height.csv`` file (stored in mm)."""
     table, line_numbers = _read_table(Path(path), HEIGHT_HEADER)
-    far = np.abs(table[:, 1]) * 1e-3 > MAX_LENGTH  # 1e308 mm overflowed the comparison to NaN
-    if np.any(far):
-        row = int(np.argmax(far))
-        raise InputError(
-            f"{path}, line {line_numbers[row]}: the height {table[row, 1]:g} mm lies beyond "
-            f"±{MAX_LENGTH:g} m."
-        )
+    check_length(f"{path}: the height", table[:, 1], "mm", lambda i: f"line {line_numbers[i]}")
     return table[:, 0], table[:, 1] * 1e-3
 
 

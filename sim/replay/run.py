@@ -173,14 +173,10 @@ def make_setup(
 ) -> Setup:
     """The setup of a replay with ``model`` (``source``: identified, analytic, given): the Stokes
     estimate for an upright cylinder, and, for an identified one, its closed-form model to compare."""
-    from sloshtray.defaults import MAX_LENGTH
     from sloshtray.identification.analytic import cylinder_model
+    from sloshtray.lengths import check_length
 
-    if not abs(tracked_point_height) <= MAX_LENGTH:  # 1e308 m gave NaN predictions
-        raise InputError(
-            f"--tracked-point-height must lie within ±{MAX_LENGTH:g} m, not "
-            f"{tracked_point_height!r} m."
-        )
+    check_length("--tracked-point-height", tracked_point_height)  # 1e308 m gave NaN predictions
     radius, depth, cylinder = container_size(model)
     setup = Setup(
         model=model,

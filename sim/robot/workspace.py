@@ -16,8 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from sloshtray.defaults import MAX_LENGTH
 from sloshtray.errors import InputError
+from sloshtray.lengths import check_length
 from sloshtray.rotations import R_FLANGE_CONTAINER
 from sloshtray.sim.robot.description import RobotDescription, load_robot
 from sloshtray.sim.robot.ik_model import build_ik_model, robot_label
@@ -58,10 +58,9 @@ class TaskPlacement:
         if start is None or direction is None:
             robot = robot or load_robot()
         start_point = np.asarray(robot.task_start if start is None else start, dtype=float)
-        if start_point.shape != (3,) or not np.all(np.abs(start_point) <= MAX_LENGTH):
-            raise InputError(
-                f"start must be 3 coordinates within ±{MAX_LENGTH:g} m, got {start!r}."
-            )
+        if start_point.shape != (3,):
+            raise InputError(f"start must be 3 coordinates, got {start!r}.")
+        check_length("start", start_point)
         heading = np.asarray(robot.task_direction if direction is None else direction, dtype=float)
         if heading.shape == (2,):
             heading = np.append(heading, 0.0)

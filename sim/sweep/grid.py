@@ -9,8 +9,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from sloshtray.arguments import finite_float, positive_int
-from sloshtray.defaults import MAX_LENGTH
 from sloshtray.errors import InputError
+from sloshtray.lengths import check_length
 
 MAX_LIST_LENGTH = 10_000
 """Values one sweep list may hold (the grid is the product of the lists; see MAX_POINTS)."""
@@ -124,12 +124,7 @@ def sweep_points(
         for values in (tray_masses, durations, distances, pivot_heights, methods)
     )
     for option, values in (("--distance", distances), ("--pivot-height", pivot_heights)):
-        for value in values:
-            if not abs(value) <= MAX_LENGTH:
-                raise InputError(
-                    f"The option {option} lists {value:g} m; a sweep's lengths lie within "
-                    f"±{MAX_LENGTH:g} m."
-                )
+        check_length(option, values)
     count = len(tray_masses) * len(durations) * len(distances) * len(pivot_heights) * len(methods)
     if count > MAX_POINTS:
         raise InputError(
