@@ -40,6 +40,15 @@ def _flat_output(path, s):
     return compose(path.derivatives(s[0], s.shape[0]), s)
 
 
+def _lateral(path, law, t):
+    """|ẏ × ÿ|/|ẏ| of the flat output along ``law``, by finite differences of the curve's points."""
+    points = _flat_output(path, law)[0]
+    velocity = np.gradient(points, t, axis=0)
+    acceleration = np.gradient(velocity, t, axis=0)
+    speed = np.maximum(np.linalg.norm(velocity, axis=1), 1e-12)
+    return np.linalg.norm(np.cross(velocity, acceleration), axis=1)[5:-5] / speed[5:-5]
+
+
 def test_the_path_law_rests_at_both_ends_and_slows_in_the_bend(bend):
     t = np.linspace(0.0, DURATION, 4001)
     s = path_time_law(bend, t, DURATION, 8, R, np.array([UNCONTROLLED]), UNCONTROLLED)
@@ -49,15 +58,8 @@ def test_the_path_law_rests_at_both_ends_and_slows_in_the_bend(bend):
     integral = np.concatenate([[0.0], np.cumsum(0.5 * (s[1, 1:] + s[1, :-1]) * np.diff(t))])
     assert np.abs(integral - s[0]).max() < 1e-6
 
-    def lateral(law):
-        points = _flat_output(bend, law)[0]
-        velocity = np.gradient(points, t, axis=0)
-        acceleration = np.gradient(velocity, t, axis=0)
-        speed = np.maximum(np.linalg.norm(velocity, axis=1), 1e-12)
-        return np.linalg.norm(np.cross(velocity, acceleration), axis=1)[5:-5] / speed[5:-5]
-
     cruise = time_law(t, DURATION, R, 8, 0.25)
-    assert lateral(s).max() < 0.5 * lateral(cruise).max()
+    assert _lateral(bend, s, t).max() < 0.5 * _lateral(bend, cruise, t).max()
 
     def content(law):
         horizontal = _flat_output(bend, law)[2][:, :2]
@@ -65,6 +67,20 @@ def test_the_path_law_rests_at_both_ends_and_slows_in_the_bend(bend):
         return np.abs(transform).max() / np.trapezoid(np.linalg.norm(horizontal, axis=1), t)
 
     assert content(s) < 1e-4 < content(cruise)
+
+
+def test_the_law_follows_the_duration_continuously(bend):
+    """2.24, 2.25, 2.26 s on the bend: the peak lateral acceleration changes with the duration by
+    two steps of the same sign within 20 % of each other. Levenberg-Marquardt from the cruise law
+    with the Fourier weight at once stopped in another place of its valley at 2.25 s (peaks 1.05,
+    0.91, 1.07 m/s²; a fastest search's deviation jumped from 7.6 to 12.2 mm there)."""
+    peaks = []
+    for duration in (2.24, 2.25, 2.26):
+        t = np.linspace(0.0, duration, 2001)
+        s = path_time_law(bend, t, duration, 8, R, np.array([UNCONTROLLED]), UNCONTROLLED)
+        peaks.append(_lateral(bend, s, t).max())
+    first, second = np.diff(peaks)
+    assert first * second > 0 and abs(second - first) < 0.2 * abs(first)
 
 
 @pytest.mark.parametrize("control_modes", [1, 3, 4])

@@ -16,8 +16,13 @@ state is a linear combination of y⁽²⁾..y⁽ⁿ⁺²⁾, so an uncontrolled 
 integrating by parts (y's derivatives 1..orders−1 vanish at both ends), a constant times the Fourier
 transform of the horizontal ÿ_h at ω_j; the weight μ drives it to zero. s(T) = ∫ṡ = 1 holds
 exactly: the coefficients move in the null space of that linear condition. The start is the cruise
-law (ramp 1/4); a speed below zero is penalised (weight 1e3), and a law whose ṡ still dips below
-zero anywhere (its exact minimum, not on the samples) is refused.
+law (ramp 1/4), the same normalised law for every T (so are the knots); μ is raised from 0 to its
+value by ``NULL_STEPS`` (factors ≈ 3), each solve starting from the last: with μ at once the
+Levenberg-Marquardt steps crept along the stiff penalty's valley and stopped where the duration
+decided (on a 15 mm bend 2.25 s ended at 1.6-1.8 x its neighbours' cost, its deviation 12.2 mm
+against 7.6 mm). The Jacobian is by central differences in the 5 orders of s's jet, each sample's
+y depending on that sample's jet alone. A speed below zero is penalised (weight 1e3), and a law
+whose ṡ still dips below zero anywhere (its exact minimum, not on the samples) is refused.
 """
 
 from __future__ import annotations
@@ -39,8 +44,10 @@ SEGMENTS = 24  # of ṡ over the duration
 SAMPLES = 400  # quadrature points of the objective
 SMOOTHNESS = (3.0, 30.0)  # w₃, w₄
 NULL_WEIGHT = 1e4  # μ
+NULL_STEPS = (0.0, 3.0, 1e1, 3e1, 1e2, 3e2, 1e3, 3e3, NULL_WEIGHT)  # μ continued
 START_RAMP = 0.25
 _FORWARD_WEIGHT = 1e3  # on ṡ < 0
+_JET_STEP = 1e-6  # of the central differences, relative
 _ROUNDING = 1e-9  # ṡ T below zero allowed
 
 
@@ -71,22 +78,50 @@ def path_time_law(
     closed = areas / (areas @ areas)  # s(T) = areas · weights = 1 for weights = closed + N z
     others = null_space(areas[None, :])
 
-    def residuals(z: np.ndarray) -> np.ndarray:
-        s = rates @ (closed + others @ z)
-        y = compose(path.derivatives(np.clip(s[0], 0.0, 1.0), 5), s)
-        content = (phases @ y[2][:, :2]).ravel() / duration
+    per_z = rates @ others  # (5, SAMPLES, free − 1): the jet of s per coordinate z
+    weights_of = np.array([1.0, SMOOTHNESS[0] / omega, SMOOTHNESS[1] / omega**2])
+    forward = _FORWARD_WEIGHT * acceleration * duration
+
+    def flat(jet: np.ndarray) -> np.ndarray:
+        return compose(path.derivatives(np.clip(jet[0], 0.0, 1.0), 5), jet)[2:]
+
+    def jet(z: np.ndarray) -> np.ndarray:
+        return rates @ (closed + others @ z)
+
+    def stacked(y: np.ndarray, backward: np.ndarray, weight: float) -> np.ndarray:
+        """The residuals from y⁽²⁾..y⁽⁴⁾ (3, SAMPLES, 3) and min(ṡ, 0) (SAMPLES,), or their
+        Jacobian from the same per z (a last axis each)."""
+        tail = y.shape[3:]
+        content = np.einsum("ms,sd...->md...", phases, y[0][:, :2]).reshape(-1, *tail) / duration
         spread = [  # over the samples, as the integrals
-            y[2].ravel(),
-            SMOOTHNESS[0] / omega * y[3].ravel(),
-            SMOOTHNESS[1] / omega**2 * y[4].ravel(),
-            _FORWARD_WEIGHT * acceleration * duration * np.minimum(s[1], 0.0),
+            (weights_of.reshape(3, 1, 1, *[1] * len(tail)) * y).reshape(-1, *tail),
+            forward * backward,
         ]
-        null = NULL_WEIGHT * np.concatenate([content.real, content.imag])
+        null = weight * np.concatenate([content.real, content.imag])
         return np.concatenate([np.concatenate(spread) / np.sqrt(SAMPLES), null])
+
+    def residuals(z: np.ndarray, weight: float) -> np.ndarray:
+        s = jet(z)
+        return stacked(flat(s), np.minimum(s[1], 0.0), weight)
+
+    def jacobian(z: np.ndarray, weight: float) -> np.ndarray:
+        """Each sample's y depends on that sample's jet of s alone: central differences in the
+        jet's 5 orders (all samples at once), chained with the jet's per_z."""
+        s = jet(z)
+        dy = np.zeros((3, SAMPLES, 3, z.size))  # y⁽²⁾..y⁽⁴⁾ per z
+        for j in range(5):
+            step = _JET_STEP * max(np.abs(s[j]).max(), 1.0 / duration**j)
+            up, down = s.copy(), s.copy()
+            up[j] += step
+            down[j] -= step
+            dy += ((flat(up) - flat(down)) / (2 * step))[..., None] * per_z[j][None, :, None, :]
+        return stacked(dy, (s[1] < 0.0)[:, None] * per_z[1], weight)
 
     cruise = time_law(times, duration, zero_derivatives, 2, START_RAMP)[1]
     start = np.linalg.lstsq(rates[1] @ others, cruise - rates[1] @ closed, rcond=None)[0]
-    weights = closed + others @ least_squares(residuals, start, method="lm").x
+    for weight in NULL_STEPS:
+        start = least_squares(residuals, start, jac=jacobian, method="lm", args=(weight,)).x
+    weights = closed + others @ start
     coefficients = np.zeros(count)
     coefficients[free] = weights
     slowest = _slowest(BSpline(knots, coefficients, degree))
