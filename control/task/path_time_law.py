@@ -6,7 +6,7 @@ uniform segments of [0, T] (of degree 2N' + 3 if that is higher, so that every d
 the tray uses, up to 2N' + 3, is continuous); its first and last r + 1 coefficients are zero, so the
 derivatives 1..r + 1 of s (r = 2N' + 2, as (29) requires of the flat output) vanish at both ends. The free coefficients minimise, by Gauss-Newton (Levenberg-Marquardt),
 
-    ∫ |ÿ|² + (w₃/ω)² |y⃛|² + (w₄/ω²)² |y⁽⁴⁾|² dt  +  μ² Σ_j |∫ ÿ_h e^{−iω_j t} dt|² / (L/T)²
+    (1/T) ∫ |ÿ|² + (w₃/ω)² |y⃛|² + (w₄/ω²)² |y⁽⁴⁾|² dt  +  μ² Σ_j |(1/T) ∫ ÿ_h e^{−iω_j t} dt|²
 
 for y = c(s(t)): the first term is the flat output's acceleration, tangential s̈|c'| and lateral
 ṡ²|c'|²κ, so the speed drops where the curvature κ is high (a bend taken at an even speed is the
@@ -14,7 +14,9 @@ largest term); the next two keep the acceleration's changes smooth on the time s
 highest mode. The last term is the uncontrolled modes' (j > N'): in the linear tray design every
 state is a linear combination of y⁽²⁾..y⁽ⁿ⁺²⁾, so an uncontrolled mode's end state is, after
 integrating by parts (y's derivatives 1..orders−1 vanish at both ends), a constant times the Fourier
-transform of the horizontal ÿ_h at ω_j; the weight μ drives it to zero. s(T) = ∫ṡ = 1 holds
+transform of the horizontal ÿ_h at ω_j; the weight μ drives it down (a penalty, not an exact
+null: where the other terms pull hard, as at the shortest durations, it stays a few times below
+the cruise law's). s(T) = ∫ṡ = 1 holds
 exactly: the coefficients move in the null space of that linear condition. The start is the cruise
 law (ramp 1/4), the same normalised law for every T (so are the knots); μ is raised from 0 to its
 value by ``NULL_STEPS`` (factors ≈ 3), each solve starting from the last: with μ at once the
