@@ -5,6 +5,7 @@ import signal
 import subprocess
 import sys
 import time
+from collections import OrderedDict
 
 import numpy as np
 import pytest
@@ -255,7 +256,7 @@ def test_a_method_without_a_tray_runs_one_episode_for_every_tray_mass(model, tmp
     run_grid(model, tmp_path / "s.csv", options=options, points=points)
     rows = by_key(read_rows(tmp_path / "s.csv"))
     assert episodes == [0.3] and rows[("1.0", "2.0", "zv")]["error"] == ""
-    monkeypatch.setattr(sweep_point, "_TRAYLESS", {})
+    monkeypatch.setattr(sweep_point, "_TRAYLESS", OrderedDict())
     fresh = evaluate_point(model_to_dict(model), points[1], options)
     assert episodes == [0.3, 1.0]
     for column in SIM_COLUMNS[:-2]:

@@ -66,7 +66,8 @@ def kept(
     """``store[key]``, composed and stored when missing; the store keeps the ``size`` last used.
 
     The one cache of the episodes: the setups by content here, and each setup's start
-    configurations (``EpisodeSetup.start_configuration``), which live and go with their setup."""
+    configurations (``EpisodeSetup.start_configuration``), which live and go with their setup; a
+    sweep keeps its trayless episodes' cells with it too (``sweep.point``)."""
     if key in store:
         store.move_to_end(key)
         return store[key]

@@ -22,6 +22,7 @@ import functools
 import hashlib
 import json
 import os
+from collections import OrderedDict
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -40,6 +41,7 @@ from sloshtray.identification.model_json import model_from_dict
 from sloshtray.identification.model_source import container_source
 from sloshtray.identification.pendulum_model import PendulumModel
 from sloshtray.sim.episode.run import EpisodeOptions, run_episode
+from sloshtray.sim.episode.setup_cache import kept
 from sloshtray.sim.robot.description import RobotDescription, load_robot
 from sloshtray.sim.robot.robot_options import DEFAULT_ROBOT
 from sloshtray.sim.sweep.grid import INPUT_COLUMNS, SweepPoint
@@ -204,7 +206,7 @@ def _fe_model(spec: str) -> Any:
     return build_fe_model(container, default_model_kind(container))
 
 
-_TRAYLESS: dict[tuple[Any, ...], dict[str, Any]] = {}
+_TRAYLESS: OrderedDict[tuple[Any, ...], dict[str, Any]] = OrderedDict()
 """The sim_* cells of the last episodes of methods without a tray, by model, method, duration,
 distance and options."""
 _TRAYLESS_SIZE = 256
@@ -219,11 +221,20 @@ def _simulated(
 ) -> dict[str, Any]:
     """The MuJoCo episode of the point's plan on the default task line, or of its task (`sloshtray
     episode`); the cells of an earlier one where the plan is the same (a line without a tray)."""
-    key = None
-    if isinstance(plan, Plan) and plan.design.flat is None:  # no tray: its mass and pivot unused
-        key = (text, point.method, point.duration, point.distance, options)
-        if key in _TRAYLESS:  # the figures of that episode; no real-time factor: none ran
-            return {**_TRAYLESS[key], "sim_real_time_factor": None}
+    episode = functools.partial(_episode_cells, text, plan, options, robot)
+    if not (isinstance(plan, Plan) and plan.design.flat is None):
+        return episode()
+    key = (text, point.method, point.duration, point.distance, options)  # no tray: mass unused
+    reused = key in _TRAYLESS
+    cells = kept(_TRAYLESS, key, episode, _TRAYLESS_SIZE)
+    # the figures of that episode; no real-time factor for a point that ran none
+    return {**cells, "sim_real_time_factor": None} if reused else dict(cells)
+
+
+def _episode_cells(
+    text: str, plan: Plan | SpatialPlan, options: SweepOptions, robot: RobotDescription | None
+) -> dict[str, Any]:
+    """The sim_* cells of the plan's episode."""
     model = _model(text)
     result = run_episode(
         model,
@@ -238,12 +249,7 @@ def _simulated(
         robot=robot,
     )
     record = {**result.record, "feasible": True}  # run_episode raises on a plan beyond the limits
-    cells = {f"sim_{c}": record.get(c) for c in SIM_COLUMNS}
-    if key is not None:
-        if len(_TRAYLESS) >= _TRAYLESS_SIZE:
-            del _TRAYLESS[next(iter(_TRAYLESS))]
-        _TRAYLESS[key] = dict(cells)
-    return cells
+    return {f"sim_{c}": record.get(c) for c in SIM_COLUMNS}
 
 
 def _fe_checked(model: PendulumModel, plan: Plan) -> dict[str, Any]:
