@@ -33,8 +33,6 @@ import tempfile
 import time
 from pathlib import Path
 
-from threadpoolctl import threadpool_limits
-
 from sloshtray.control.planner import plan_maneuver
 from sloshtray.defaults import PHYSICS_RATE
 from sloshtray.identification.geometry.container import load_container
@@ -47,6 +45,7 @@ from sloshtray.sim.robot.description import load_robot
 from sloshtray.sim.robot.ik_tracker import track_tool_trajectory
 from sloshtray.sim.robot.spline_ik import track_with_spline
 from sloshtray.sim.robot.workspace import default_placement
+from sloshtray.threads import one_blas_thread
 
 WALL_CLOCK = time.perf_counter  # kept: --cpu turns time.perf_counter into the CPU clock
 REPEATS = 10
@@ -126,7 +125,7 @@ def main() -> None:
         time.perf_counter = time.process_time
     print(f"load average at start: {os.getloadavg()[0]:.1f} (2 cores); {repeats} runs each")
     # As the command line runs it (sloshtray.sim.cli): one BLAS thread for the small dense algebra.
-    with threadpool_limits(limits=1, user_api="blas"), tempfile.TemporaryDirectory() as folder:
+    with one_blas_thread(), tempfile.TemporaryDirectory() as folder:
         warm = [one_episode(k % 2 == 0, Path(folder))["wall"] for k in range(WARM_UP)]
         print("warm-up episodes (wall, ms): " + ", ".join(f"{w * 1e3:.0f}" for w in warm))
         print(

@@ -16,13 +16,13 @@ import argparse
 
 import numpy as np
 from bench_plan import best_of
-from threadpoolctl import threadpool_limits
 
 from sloshtray.control.fill_error import refilled, refilled_model
 from sloshtray.control.planner import plan_maneuver
 from sloshtray.control.sensitivity import insensitivity_band, residual_curve, with_frequency_error
 from sloshtray.identification.geometry.container import load_container
 from sloshtray.identification.model_source import load_model
+from sloshtray.threads import one_blas_thread
 
 FILLS_MM = (-5, -2, -1, 0, 1, 2, 5)
 METHODS = ("tray", "tray-robust", "zv", "zvd", "upright")
@@ -121,5 +121,5 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    with threadpool_limits(limits=1):
+    with one_blas_thread():
         main()

@@ -15,8 +15,6 @@ import tempfile
 import time
 from pathlib import Path
 
-from threadpoolctl import threadpool_limits
-
 from sloshtray.identification.analytic import cylinder_model
 from sloshtray.identification.model_json import model_to_dict
 from sloshtray.sim.episode.run import EpisodeOptions
@@ -24,6 +22,7 @@ from sloshtray.sim.sweep import point as sweep_point
 from sloshtray.sim.sweep.grid import sweep_points
 from sloshtray.sim.sweep.point import SweepOptions, evaluate_point, open_sweep_store
 from sloshtray.sim.sweep.runner import run_sweep
+from sloshtray.threads import one_blas_thread
 
 STAGES = ("plan", "build", "ik", "feedforward", "physics", "metrics")
 
@@ -115,7 +114,7 @@ def main() -> None:
             f"(speed-up {two / one:.2f}, parallel efficiency {two / one / 2:.0%}; "
             f"{count} points: {count / two:.1f} s on 2 workers)"
         )
-    with threadpool_limits(limits=1):
+    with one_blas_thread():
         runs = {path: sim_points_in_process(path) for path in ("new", "before")}
     (new, _), (before, _) = runs.values()
     print(
