@@ -74,8 +74,13 @@ def fe_memory(
     surface_dofs = share * estimated_surface_nodes(container, size)
     nbytes = elements * BYTES_PER_ELEMENT[kind]
     if dense_surface(surface_dofs, modes):
-        nbytes += DENSE_SURFACE_COPIES * 8 * surface_dofs**2
+        nbytes += dense_surface_bytes(surface_dofs)
     return elements, nbytes
+
+
+def dense_surface_bytes(surface_dofs: float) -> float:
+    """Memory [B] of the dense free-surface condensation of ``surface_dofs`` DOFs at its peak."""
+    return DENSE_SURFACE_COPIES * 8 * surface_dofs**2
 
 
 def estimated_surface_nodes(container: Container, size: float) -> float:

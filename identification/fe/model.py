@@ -29,7 +29,7 @@ from sloshtray.defaults import MODEL_KINDS
 from sloshtray.errors import InputError
 from sloshtray.identification.fe.axisymmetric import MeridianForms, check_azimuthal_order
 from sloshtray.identification.fe.condensation import SurfaceCondensation
-from sloshtray.identification.fe.memory_estimate import DENSE_SURFACE_COPIES, check_fe_memory
+from sloshtray.identification.fe.memory_estimate import check_fe_memory, dense_surface_bytes
 from sloshtray.identification.fe.sparse_modes import SERIES_REACH, SparseModalBasis
 from sloshtray.identification.fe.surface_route import dense_surface
 from sloshtray.identification.fe.volume import VolumeDiscretisation
@@ -155,7 +155,7 @@ class FEModel:
         n = self.surface_dofs.size
         check_memory(
             f"The dense condensation of the free surface's {n} DOFs",
-            DENSE_SURFACE_COPIES * 8 * n**2,
+            dense_surface_bytes(n),
         )
         return SurfaceCondensation.of(self.K, self.M_s, self.surface_dofs)
 

@@ -86,14 +86,15 @@ def run(args: argparse.Namespace) -> int:
     model, origin = resolve_model(args.container, args.pendulums, args.model)
     setup = make_setup(model, origin, args.damping, args.tracked_point_height)
     result = replay_traces(setup, traces)
-    check_finite(result.to_record())  # before a line is printed
+    record = result.to_record()
+    check_finite(record)  # before a line is printed
     misaligned = [_shift_warning(t.trace, t.comparison) for t in result.traces]
     for one in result.traces:
         print(line_of(one.comparison))
     if batch:
         print(result.table())
     if args.json:
-        write_json(args.json, result.to_record(), schema=SCHEMA)
+        write_json(args.json, record, schema=SCHEMA)
     if args.plot:
         result.plot(args.plot)
     if args.table:

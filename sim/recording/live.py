@@ -118,7 +118,7 @@ def serve(rec: rr.RecordingStream, **options: object) -> str:
 
 def serve_until_interrupted(live: LiveViewer | None, rec: rr.RecordingStream | None) -> None:
     """With --serve, keep ``rec``'s server up (its viewers read from it) until Ctrl-C."""
-    if live is None or live.mode != "serve" or rec is None:
+    if live is None or not live.serves or rec is None:
         return
     print("the recording is served; Ctrl-C to stop", file=sys.stderr)
     try:

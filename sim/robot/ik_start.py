@@ -10,7 +10,6 @@ import numpy.typing as npt
 
 from sloshtray.errors import InputError
 from sloshtray.rotations import rotation_angle
-from sloshtray.sim.robot.chain_kinematics import site_poses
 from sloshtray.sim.robot.ik_model import (
     TOOL_SITE,
     checked_rotation,
@@ -22,6 +21,7 @@ from sloshtray.sim.robot.ik_model import (
     robot_label,
 )
 from sloshtray.sim.robot.ik_tasks import SOLVER, tool_task
+from sloshtray.sim.robot.joint_trajectory import tool_poses
 
 # Pseudo-time step of the static solve: each iteration moves a joint by at most v_max * 0.05 s.
 _START_STEP = 0.05
@@ -43,7 +43,7 @@ def solve_start_configuration(
     """
     target_position, target_rotation = _checked_pose(position, rotation)
     seed = _checked_joints(ik_model, home(ik_model) if q_seed is None else q_seed, "q_seed")
-    seed_position, seed_rotation = site_poses(ik_model, ik_model.site(TOOL_SITE).id, seed[None])
+    seed_position, seed_rotation = tool_poses(ik_model, seed[None])
     if (
         np.linalg.norm(seed_position[0] - target_position) < tolerance
         and rotation_angle(target_rotation, seed_rotation[0]) < tolerance

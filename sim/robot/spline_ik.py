@@ -100,7 +100,8 @@ def track_with_spline(
         ):
             return trajectory
         stride = stride * 2 // 3
-    return track_tool_trajectory(ik_model, target_positions, target_rotations, dt, q_start)
+    # mink at every sample, from the start already solved (its static solve returns it as it is)
+    return track_tool_trajectory(ik_model, target_positions, target_rotations, dt, q_first)
 
 
 def _moving_interval(positions: np.ndarray, rotations: np.ndarray) -> tuple[int, int]:
