@@ -15,8 +15,8 @@ from dataclasses import dataclass
 from typing import Any, Protocol
 
 from sloshtray.control.planner import Plan, fastest_duration, plan_maneuver
-from sloshtray.control.slosh_measures import first_mode_period
-from sloshtray.defaults import MAX_RESIDUAL, RESIDUAL_PERIODS
+from sloshtray.control.slosh_measures import residual_window
+from sloshtray.defaults import MAX_RESIDUAL
 from sloshtray.identification.pendulum_model import PendulumModel
 
 
@@ -77,11 +77,6 @@ def within(uses: Sequence[LimitUse]) -> bool:
     return all(use.value <= use.limit for use in uses)
 
 
-def residual_hold(model: PendulumModel) -> float:
-    """The hold [s] a searched plan needs for its residual figures: the residual window."""
-    return RESIDUAL_PERIODS * first_mode_period(model)
-
-
 class PlanCheck(Protocol):
     """A further limit for the fastest plan (the robot's, in ``sim``): feasible(plan) and its use."""
 
@@ -124,7 +119,7 @@ def fastest_plan(
         max_acceleration=max_acceleration,
         feasible=feasible,
         sample_rate=rate,
-        hold=residual_hold(model),
+        hold=residual_window(model),
         **options,
     )
     fastest = plan_maneuver(
@@ -133,7 +128,7 @@ def fastest_plan(
         distance=distance,
         duration=duration,
         sample_rate=rate,
-        hold=residual_hold(model),
+        hold=residual_window(model),
         **options,
     )
     s = fastest.summary

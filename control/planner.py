@@ -20,7 +20,7 @@ from sloshtray.control.large_pitch import compensated_origin, lateral_specific_f
 from sloshtray.control.maneuvers import Design, Motion, design, motion
 from sloshtray.control.pendulum_response import pendulum_response
 from sloshtray.control.plan_summary import PlanSummary, slosh_figures
-from sloshtray.control.slosh_measures import first_mode_period
+from sloshtray.control.slosh_measures import residual_window
 from sloshtray.control.trajectory import Trajectory
 from sloshtray.defaults import (
     CONTROL_MODES,
@@ -28,7 +28,6 @@ from sloshtray.defaults import (
     DURATION,
     METHOD,
     PIVOT_HEIGHT,
-    RESIDUAL_PERIODS,
     SAMPLE_RATE,
     TRAY_MASS,
 )
@@ -322,7 +321,7 @@ def plan_maneuver(
     check_length("The distance", distance)  # 1e308 m overflowed into 'a pitch of nan rad'
     _positive("duration", duration, "s")
     check_sample_rate(model, sample_rate)
-    hold = RESIDUAL_PERIODS * first_mode_period(model) if hold is None else hold
+    hold = residual_window(model) if hold is None else hold
     if not math.isfinite(hold) or hold < 0:
         raise InputError(f"The hold time must be zero or positive, not {hold!r} s.")
     if plan_design is None:

@@ -22,6 +22,12 @@ def first_mode_period(model: PendulumModel) -> float:
     return float(2 * math.pi / model.natural_frequencies[0])
 
 
+def residual_window(model: PendulumModel) -> float:
+    """The residual window's length [s]: RESIDUAL_PERIODS first-mode periods after the move (the
+    hold a plan needs for its residual figures)."""
+    return RESIDUAL_PERIODS * first_mode_period(model)
+
+
 def slosh_windows(
     t: np.ndarray, duration: float, first_period: float
 ) -> tuple[np.ndarray, np.ndarray]:

@@ -24,7 +24,8 @@ from dataclasses import replace
 from typing import Any
 
 from sloshtray.control.duration_search import bisect_duration, first_ok_duration, shortest_duration
-from sloshtray.control.plan_limits import LimitUse, residual_hold, slosh_uses, within
+from sloshtray.control.plan_limits import LimitUse, slosh_uses, within
+from sloshtray.control.slosh_measures import residual_window
 from sloshtray.control.task.spatial_plan import SpatialPlan, plan_task
 from sloshtray.control.task.task import Task
 from sloshtray.defaults import MAX_RESIDUAL
@@ -67,7 +68,7 @@ def fastest_task(
                 task,
                 method=method,
                 duration=duration,
-                hold=residual_hold(model),
+                hold=residual_window(model),
                 varying_g=varying_g,
                 **options,
             )

@@ -19,10 +19,9 @@ import numpy.typing as npt
 
 from sloshtray.control.maneuvers import Design
 from sloshtray.control.planner import check_sample_rate
-from sloshtray.control.slosh_measures import first_mode_period, peak_and_residual
+from sloshtray.control.slosh_measures import first_mode_period, peak_and_residual, residual_window
 from sloshtray.control.task.sampled_motion import sampled_response, tilt_frames, wall_elevation
 from sloshtray.control.task.spatial_plan import SpatialPlan, SpatialTrajectory, amplitude
-from sloshtray.defaults import RESIDUAL_PERIODS
 from sloshtray.errors import InputError
 from sloshtray.identification.pendulum_model import PendulumModel
 from sloshtray.lengths import check_length
@@ -81,7 +80,7 @@ def given_timing_plan(
             f"{steps.min():g}..{steps.max():g} s from t = {t[0]:g} s."
         )
     check_sample_rate(model, 1.0 / step)
-    hold = RESIDUAL_PERIODS * first_mode_period(model) if hold is None else hold
+    hold = residual_window(model) if hold is None else hold
     if not math.isfinite(hold) or hold < 0:
         raise InputError(f"The hold time must be zero or positive, not {hold!r} s.")
     duration = float(t[-1])

@@ -29,7 +29,7 @@ import numpy as np
 from sloshtray.control.maneuvers import Design, design
 from sloshtray.control.planner import TimedPlan, check_sample_rate, linear_check, sample_times
 from sloshtray.control.slosh_measures import amplitude as slosh_amplitude
-from sloshtray.control.slosh_measures import first_mode_period, slosh_windows
+from sloshtray.control.slosh_measures import first_mode_period, residual_window, slosh_windows
 from sloshtray.control.task import jets
 from sloshtray.control.task.path_time_law import path_time_law
 from sloshtray.control.task.sampled_motion import wall_elevation
@@ -41,7 +41,6 @@ from sloshtray.control.task.vertical_check import linear_check_with_vertical
 from sloshtray.defaults import (
     CONTROL_MODES,
     PIVOT_HEIGHT,
-    RESIDUAL_PERIODS,
     SAMPLE_RATE,
     TRAY_MASS,
 )
@@ -171,7 +170,7 @@ def plan_task(
         raise InputError(f"The duration must be a positive number, not {duration!r} s.")
     check_sample_rate(model, sample_rate)
     _check_container(model, task)
-    hold = RESIDUAL_PERIODS * first_mode_period(model) if hold is None else hold
+    hold = residual_window(model) if hold is None else hold
     if not math.isfinite(hold) or hold < 0:
         raise InputError(f"The hold time must be zero or positive, not {hold!r} s.")
     plan_design = design(model, method, tray_mass, pivot_height, control_modes)

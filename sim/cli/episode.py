@@ -144,7 +144,7 @@ def prepare_task(
     """The model, its glass, the task line on ``robot`` and the plan the arguments ask for; for a task
     in 3-D (--task, --goal, --path) no line (its poses are in ``robot``'s base frame) and its plan,
     after the check that ``robot`` reaches the whole path."""
-    from sloshtray.control.slosh_measures import first_mode_period
+    from sloshtray.control.slosh_measures import residual_window as window_of
     from sloshtray.identification.model_source import container_of, load_model, require_axisymmetric
     from sloshtray.sim.cli.task_plan import plan_requested_task
     from sloshtray.sim.robot.task_reach import check_task_reach
@@ -157,7 +157,7 @@ def prepare_task(
             f"The model {args.model!r} has no field 'elevation_output', which the episode needs to "
             "report the slosh in mm; identify the container again (sloshtray identify)."
         )
-    residual_window = RESIDUAL_PERIODS * first_mode_period(model)
+    residual_window = window_of(model)
     if args.hold is not None and not args.hold >= residual_window:
         raise InputError(
             f"--hold {args.hold:g} s is shorter than the {RESIDUAL_PERIODS} first-mode periods "

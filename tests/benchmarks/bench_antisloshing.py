@@ -32,13 +32,13 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from sloshtray.control.slosh_measures import first_mode_period, peak_and_residual
+from sloshtray.control.slosh_measures import first_mode_period, peak_and_residual, residual_window
 from sloshtray.control.task.given_timing import given_timing_plan, moving_span
 from sloshtray.control.task.path import fitted_to_samples
 from sloshtray.control.task.sampled_motion import sampled_response, tilt_frames, wall_elevation
 from sloshtray.control.task.spatial_plan import SpatialPlan, plan_task
 from sloshtray.control.task.task import Task
-from sloshtray.defaults import PHYSICS_RATE, RESIDUAL_PERIODS
+from sloshtray.defaults import PHYSICS_RATE
 from sloshtray.errors import InputError
 from sloshtray.identification.model_source import container_of, load_model
 from sloshtray.identification.pendulum_model import PendulumModel
@@ -101,7 +101,7 @@ def upstream(
 
 def hold_time(model: PendulumModel) -> float:
     """[s] after the move: the residual window and a margin."""
-    return RESIDUAL_PERIODS * first_mode_period(model) + 0.2
+    return residual_window(model) + 0.2
 
 
 def retimed(
