@@ -46,9 +46,13 @@ class GeometricPath:
         np.ndarray
     )  # (n, 3) the points it passes through (start, via..., goal) or the fit's ends
     nodes: np.ndarray  # (n,) their parameters
-    fitted: bool = False  # fitted to a sampled path (re-timed on the path time law)
-    samples: np.ndarray | None = None  # (m, 3) the samples a least-squares fit stands for
+    samples: np.ndarray | None = None  # (m, 3) the samples of a sampled path the curve stands for
     fit_deviation: float = 0.0  # [m] the fit's largest distance from the samples, both ways
+
+    @property
+    def sampled(self) -> bool:
+        """Fitted to a sampled path (re-timed on the path time law)."""
+        return self.samples is not None
 
     @property
     def reference(self) -> np.ndarray:
@@ -160,7 +164,7 @@ def fitted_to_samples(samples: np.ndarray) -> GeometricPath:
     both_ways = max(
         polyline_distance(samples, dense).max(), polyline_distance(dense, samples).max()
     )
-    return replace(path, fitted=True, samples=samples, fit_deviation=float(both_ways))
+    return replace(path, samples=samples, fit_deviation=float(both_ways))
 
 
 def _smoothed(samples: np.ndarray) -> GeometricPath:

@@ -177,7 +177,9 @@ def plan_task(
     t, end = sample_times(duration, sample_rate, hold)
     r = plan_design.zero_derivatives
     orders = plan_design.flat.order + 2 if plan_design.flat is not None else 4
-    if task.path.fitted and task.ramp is None:  # a re-timed path: slow in bends, modes > N' at rest
+    if (
+        task.path.sampled and task.ramp is None
+    ):  # a re-timed path: slow in bends, modes > N' at rest
         omega = model.natural_frequencies
         s = path_time_law(task.path, t, duration, orders, r, omega[control_modes:], omega.max())
     else:
