@@ -36,44 +36,35 @@ class TaskMetrics(dict):
         return dict(self)
 
 
-def specific_force(traces: EpisodeTraces, g: float) -> np.ndarray:
-    """f' (T, 3) [m/s²] in the tilt frame, from MuJoCo's container motion (second differences)."""
-    tilt, _ = sampled_motion.tilt_frames(traces.container_rotation)
-    return sampled_motion.specific_force(traces.t, traces.container_position, tilt, g)
-
-
-def axis_states(traces: EpisodeTraces) -> tuple[np.ndarray, np.ndarray]:
-    """Pendulum angles and rates (T, N, 2) of the x and y axes of the tilt frame.
+def axis_states(
+    traces: EpisodeTraces, yaw: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Pendulum angles and rates (T, N, 2) of the x and y axes of the tilt frame (``yaw`` (T,) [rad]
+    of the container, from :func:`sampled_motion.tilt_frames`, when the caller has it).
 
     MuJoCo's hinges turn with the container's yaw; the swing (φ along the container's x, y) is a
     horizontal vector, turned by Rz(ψ) into the tilt frame, which does not yaw: the frame the linear
     model holds in, since the liquid does not follow a turn about the glass axis.
     """
-    _, yaw = sampled_motion.tilt_frames(traces.container_rotation)
+    if yaw is None:
+        _, yaw = sampled_motion.tilt_frames(traces.container_rotation)
     c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
     along_x, along_y = traces.pendulum_angles, -traces.lateral_angles
     angles = np.stack([c * along_x - s * along_y, s * along_x + c * along_y], axis=-1)
     return angles, np.gradient(angles, traces.t, axis=0)
 
 
-def axis_elevations(model: PendulumModel, traces: EpisodeTraces) -> np.ndarray:
-    """Δη (T, P, 2) [m] at the model's elevation points of the x field and of the y field (tilt
-    frame)."""
-    assert model.elevation is not None
-    angles, _ = axis_states(traces)
-    force = specific_force(traces, model.g)
-    return np.stack(
-        [model.elevation.evaluate(angles[..., a], force[:, a], model.g) for a in range(2)], axis=-1
-    )
-
-
 def container_elevations(model: PendulumModel, traces: EpisodeTraces) -> np.ndarray:
-    """:func:`axis_elevations` (T, P, 2) [m] turned back into the container's (yawed) x and y axes,
-    the frame of MuJoCo's hinges and of the glass body (the m = 1 field's pair turns as a vector)."""
-    elevations = axis_elevations(model, traces)
-    _, yaw = sampled_motion.tilt_frames(traces.container_rotation)
+    """Δη (T, P, 2) [m] at the model's elevation points of the x field and of the y field of the
+    tilt frame, turned back into the container's (yawed) x and y axes, the frame of MuJoCo's hinges
+    and of the glass body (the m = 1 field's pair turns as a vector). f' in the tilt frame from
+    MuJoCo's container motion (second differences)."""
+    assert model.elevation is not None
+    tilt, yaw = sampled_motion.tilt_frames(traces.container_rotation)
+    angles, _ = axis_states(traces, yaw)
+    force = sampled_motion.specific_force(traces.t, traces.container_position, tilt, model.g)
+    x, y = (model.elevation.evaluate(angles[..., a], force[:, a], model.g) for a in range(2))
     c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
-    x, y = elevations[..., 0], elevations[..., 1]
     return np.stack([c * x + s * y, -s * x + c * y], axis=-1)
 
 
@@ -90,7 +81,8 @@ def task_record(
     ``figures``: :func:`~sloshtray.sim.episode.metrics.run_figures`)."""
     omega, period = model.natural_frequencies, first_mode_period(model)
     duration = float(summary["duration"])
-    angles, rates = axis_states(traces)
+    tilt, yaw = sampled_motion.tilt_frames(traces.container_rotation)
+    angles, rates = axis_states(traces, yaw)
     swing = np.hypot(*(amplitude(angles[..., a], rates[..., a], omega) for a in range(2)))
     peak, residual = peak_and_residual(traces.t, swing, duration, period)
     linear, _, force = sampled_motion.sampled_response(
@@ -100,6 +92,7 @@ def task_record(
         traces.container_rotation,
         damping_ratios,
         initial=np.stack([angles[0], rates[0]], axis=1),
+        tilt=tilt,
     )
     eta = sampled_motion.wall_elevation(model, angles, force)  # f' as the linear model takes it
     peak_eta, residual_eta = peak_and_residual(traces.t, eta, duration, period)
