@@ -12,6 +12,7 @@ import tomllib
 from pathlib import Path
 from typing import Any
 
+from sloshtray.defaults import MAX_LENGTH
 from sloshtray.errors import InputError
 from sloshtray.identification.geometry.profile import Profile
 from sloshtray.identification.geometry.surface_cut import (
@@ -25,7 +26,6 @@ from sloshtray.identification.geometry.surface_cut import (
 from sloshtray.identification.geometry.surface_mesh import SurfaceMesh, read_triangles
 from sloshtray.identification.model_schema import DENSITY_LIMIT, GRAVITY_LIMIT, GRAVITY_MIN
 from sloshtray.identification.pendulum_model import DEFAULT_DENSITY, DEFAULT_GRAVITY
-from sloshtray.lengths import check_length
 
 MAX_PROFILE_POINTS = 1000
 """Points of an axisymmetric profile: a wall is a few dozen; 1e5 makes gmsh crawl."""
@@ -65,10 +65,8 @@ def container_fields(path: Path) -> dict[str, Any]:
         "g": _positive(
             data, "g", "m/s²", DEFAULT_GRAVITY, GRAVITY_LIMIT, GRAVITY_MIN
         ),  # 1e308 hung
-        "mesh_size": _positive(data, "mesh_size", "m", None),
+        "mesh_size": _positive(data, "mesh_size", "m", None, MAX_LENGTH),
     }
-    if fields["mesh_size"] is not None:
-        check_length("mesh_size", fields["mesh_size"])
     digest = hashlib.sha256(raw)
     if kind == "axisymmetric":
         fields.update(_axisymmetric(data))

@@ -95,8 +95,9 @@ def run(args: argparse.Namespace) -> int:
         parse_number_list(args.pivot_height, "--pivot-height", positive=True),
         parse_method_list(args.method, methods),
     )
-    for point in points:  # a tray beyond the planner's bounds fails every point: refused first
-        check_tray(point.pivot_height, point.tray_mass)
+    # a tray beyond the planner's bounds fails every point: refused first, once per tray
+    for pivot_height, tray_mass in dict.fromkeys((p.pivot_height, p.tray_mass) for p in points):
+        check_tray(pivot_height, tray_mass)
     model = load_model(args.model, n_pendulums=args.pendulums)
     if args.sim or args.fe:  # every point would fail on it: refused before any point runs
         container_spec(args.model, model.container, "--sim and --fe need")
